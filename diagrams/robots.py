@@ -1,0 +1,188 @@
+"""The robots opspace knows by name, and how to put one into a plant.
+
+Each :class:`RobotSpec` names a model file of ``opspace.models``, the frames
+a controller and a viewer care about, and a few named poses (in degrees, in
+the joint order of the model). ``add_robot(plant, "puma560")`` parses it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+
+from opspace.models import add_package, model_url
+
+
+class UnknownRobotError(KeyError):
+    """A robot name that is not in :data:`ROBOTS`."""
+
+    def __str__(self) -> str:  # KeyError would quote the whole message
+        return str(self.args[0])
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """What opspace needs to know about one robot model.
+
+    Attributes:
+        name: the robot's name on the command line.
+        description: one line for ``opspace list``-style output.
+        model_file: a file of ``opspace.models`` (URDF or ``*.dmd.yaml``).
+        operational_frame: the frame of the operational point.
+        wrist_frame: the frame whose origin is the wrist point (spherical
+            wrists), or the operational frame where there is no wrist.
+        frames: frames the viewer draws triads for.
+        poses: named configurations [deg for revolute, m for prismatic].
+        default_pose: the key of ``poses`` used when none is given.
+    """
+
+    name: str
+    description: str
+    model_file: str
+    operational_frame: str
+    wrist_frame: str
+    frames: tuple[str, ...]
+    poses: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    default_pose: str = "home"
+
+    def pose(self, plant: MultibodyPlant, name: str | None = None) -> np.ndarray:
+        """The named pose as the plant's q (radians for revolute joints)."""
+        name = self.default_pose if name is None else name
+        if name not in self.poses:
+            raise UnknownRobotError(
+                f"robot '{self.name}' has no pose '{name}'; "
+                f"known poses: {', '.join(sorted(self.poses))}"
+            )
+        values = np.asarray(self.poses[name], dtype=float)
+        if values.shape[0] != plant.num_positions():
+            raise ValueError(
+                f"pose '{name}' of robot '{self.name}' has {values.shape[0]} "
+                f"values but the model has {plant.num_positions()} positions"
+            )
+        return pose_to_q(plant, values)
+
+
+def pose_to_q(plant: MultibodyPlant, values_deg_or_m) -> np.ndarray:
+    """Converts a pose in degrees (revolute) / metres (prismatic) to q."""
+    values = np.asarray(values_deg_or_m, dtype=float).copy()
+    for index in plant.GetJointIndices():
+        joint = plant.get_joint(index)
+        if joint.num_positions() != 1:
+            continue
+        if joint.type_name() in ("revolute", "continuous"):
+            values[joint.position_start()] = np.deg2rad(values[joint.position_start()])
+    return values
+
+
+_PUMA_FRAMES = (
+    "link0", "link1", "link2", "link3", "link4", "link6", "ft_sensor", "tool",
+)
+
+#: The thesis's PUMA poses (reference/README.md): qA wrist-singular (q5 = 0),
+#: qB head-singular at q2 = -45 deg, the elbow lock q3 = atan2(d4, a3).
+_PUMA_POSES = {
+    "home": (0.0, -45.0, 135.0, 0.0, 45.0, 0.0),
+    "qA": (0.0, -45.0, 135.0, 0.0, 0.0, 0.0),
+    "qB": (0.0, -45.0, 2.9177, 0.0, 0.0, 0.0),
+    "elbow_lock": (0.0, -30.0, 92.6836, 0.0, 45.0, 0.0),
+    "zero": (0.0,) * 6,
+}
+
+ROBOTS: dict[str, RobotSpec] = {
+    spec.name: spec
+    for spec in (
+        RobotSpec(
+            name="puma560",
+            description="PUMA 560 welded to the world, with the polishing tool",
+            model_file="puma560.dmd.yaml",
+            operational_frame="tool",
+            wrist_frame="link6",
+            frames=_PUMA_FRAMES,
+            poses=_PUMA_POSES,
+        ),
+        RobotSpec(
+            name="puma560_xr4000",
+            description="PUMA 560 on the Nomad XR4000 base (9 joints), with the tool",
+            model_file="puma560_xr4000.dmd.yaml",
+            operational_frame="tool",
+            wrist_frame="link6",
+            frames=("chassis",) + _PUMA_FRAMES,
+            poses={
+                name: (0.0, 0.0, 0.0) + q for name, q in _PUMA_POSES.items()
+            },
+        ),
+        RobotSpec(
+            name="planar2r",
+            description="planar two-link arm of sec. 3.2.1 / 4.6.6 (l1 = 5, l2 = 3)",
+            model_file="planar2r.urdf",
+            operational_frame="tip",
+            wrist_frame="tip",
+            frames=("link1", "link2", "tip"),
+            poses={"home": (30.0, 60.0), "singular": (0.0, 0.0),
+                   "singular150": (150.0, 0.0)},
+        ),
+        RobotSpec(
+            name="planar3r",
+            description="planar R-R-R arm of sec. 2.4.4",
+            model_file="planar3r.urdf",
+            operational_frame="tip",
+            wrist_frame="tip",
+            frames=("link1", "link2", "link3", "tip"),
+            poses={"home": (20.0, -30.0, 40.0)},
+        ),
+        RobotSpec(
+            name="planar_rpr",
+            description="planar R-P-R arm of sec. 7.3.2 (prismatic joint 2)",
+            model_file="planar_rpr.urdf",
+            operational_frame="tip",
+            wrist_frame="tip",
+            frames=("link1", "link2", "tip"),
+            poses={"home": (30.0, 0.0, 45.0)},
+        ),
+    )
+}
+
+
+def robot_names() -> list[str]:
+    """The names of the known robots, in registry order."""
+    return list(ROBOTS)
+
+
+def get_robot(name: str) -> RobotSpec:
+    """The spec of robot ``name``.
+
+    Raises:
+        UnknownRobotError: one line naming the unknown robot and the known ones.
+    """
+    try:
+        return ROBOTS[name]
+    except KeyError:
+        raise UnknownRobotError(
+            f"unknown robot '{name}'; known robots: {', '.join(ROBOTS)}"
+        ) from None
+
+
+def add_robot(plant: MultibodyPlant, name: str) -> list:
+    """Parses robot ``name`` into ``plant`` (not finalized); its model instances.
+
+    Raises:
+        UnknownRobotError: ``name`` is not a known robot.
+        ModelFileNotFoundError: its model file is missing.
+    """
+    spec = get_robot(name)
+    url = model_url(spec.model_file)
+    parser = Parser(plant)
+    add_package(parser)
+    return parser.AddModels(url=url)
+
+
+def make_robot_plant(name: str, time_step: float = 0.0) -> MultibodyPlant:
+    """A finalized MultibodyPlant holding only robot ``name`` (a controller's
+    own model: no scene graph, no environment)."""
+    plant = MultibodyPlant(time_step)
+    add_robot(plant, name)
+    plant.Finalize()
+    return plant
