@@ -309,8 +309,11 @@ def orientation_error(R_WE, R_WE_desired) -> np.ndarray:
     """
     R = _as_matrix(R_WE)
     Rd = _as_matrix(R_WE_desired)
-    return -0.5 * (np.cross(R[:, 0], Rd[:, 0]) + np.cross(R[:, 1], Rd[:, 1])
-                   + np.cross(R[:, 2], Rd[:, 2]))
+    return -0.5 * (
+        np.cross(R[:, 0], Rd[:, 0])
+        + np.cross(R[:, 1], Rd[:, 1])
+        + np.cross(R[:, 2], Rd[:, 2])
+    )
 
 
 def _as_matrix(R) -> np.ndarray:
@@ -388,9 +391,7 @@ def task_space_dynamics_from_arrays(
     J, A = _check_J_A(J, A)
     Jdot_v = np.asarray(Jdot_v, dtype=float).reshape(-1)
     if Jdot_v.shape[0] != J.shape[0]:
-        raise ValueError(
-            f"Jdot_v has {Jdot_v.shape[0]} rows but J has {J.shape[0]}"
-        )
+        raise ValueError(f"Jdot_v has {Jdot_v.shape[0]} rows but J has {J.shape[0]}")
     Lambda = operational_space_inertia(J, A, rcond=rcond, on_singular=on_singular)
     Jbar = dynamically_consistent_inverse(J, A, Lambda)
     return TaskSpaceDynamics(

@@ -37,6 +37,10 @@ class RobotSpec:
         frames: frames the viewer draws triads for.
         poses: named configurations [deg for revolute, m for prismatic].
         default_pose: the key of ``poses`` used when none is given.
+        floor_z: height of the floor in the world [m] (where the viewer draws
+            its grid).
+        camera: (eye, target) of the viewer's camera in the world [m].
+        triad_length: length of the viewer's frame triads [m].
     """
 
     name: str
@@ -47,6 +51,12 @@ class RobotSpec:
     frames: tuple[str, ...]
     poses: dict[str, tuple[float, ...]] = field(default_factory=dict)
     default_pose: str = "home"
+    floor_z: float = 0.0
+    camera: tuple[tuple[float, float, float], tuple[float, float, float]] = (
+        (1.8, -1.8, 1.0),
+        (0.3, 0.0, 0.0),
+    )
+    triad_length: float = 0.08
 
     def pose(self, plant: MultibodyPlant, name: str | None = None) -> np.ndarray:
         """The named pose as the plant's q (radians for revolute joints)."""
@@ -78,7 +88,14 @@ def pose_to_q(plant: MultibodyPlant, values_deg_or_m) -> np.ndarray:
 
 
 _PUMA_FRAMES = (
-    "link0", "link1", "link2", "link3", "link4", "link6", "ft_sensor", "tool",
+    "link0",
+    "link1",
+    "link2",
+    "link3",
+    "link4",
+    "link6",
+    "ft_sensor",
+    "tool",
 )
 
 #: The thesis's PUMA poses (reference/README.md): qA wrist-singular (q5 = 0),
@@ -102,6 +119,8 @@ ROBOTS: dict[str, RobotSpec] = {
             wrist_frame="link6",
             frames=_PUMA_FRAMES,
             poses=_PUMA_POSES,
+            floor_z=-0.672,
+            camera=((1.5, -1.6, 0.5), (0.3, 0.05, -0.15)),
         ),
         RobotSpec(
             name="puma560_xr4000",
@@ -110,9 +129,8 @@ ROBOTS: dict[str, RobotSpec] = {
             operational_frame="tool",
             wrist_frame="link6",
             frames=("chassis",) + _PUMA_FRAMES,
-            poses={
-                name: (0.0, 0.0, 0.0) + q for name, q in _PUMA_POSES.items()
-            },
+            poses={name: (0.0, 0.0, 0.0) + q for name, q in _PUMA_POSES.items()},
+            camera=((1.9, -2.2, 1.8), (0.35, 0.0, 0.75)),
         ),
         RobotSpec(
             name="planar2r",
@@ -121,8 +139,11 @@ ROBOTS: dict[str, RobotSpec] = {
             operational_frame="tip",
             wrist_frame="tip",
             frames=("link1", "link2", "tip"),
-            poses={"home": (30.0, 60.0), "singular": (0.0, 0.0),
-                   "singular150": (150.0, 0.0)},
+            poses={
+                "home": (30.0, 60.0),
+                "singular": (0.0, 0.0),
+                "singular150": (150.0, 0.0),
+            },
         ),
         RobotSpec(
             name="planar3r",
@@ -132,6 +153,8 @@ ROBOTS: dict[str, RobotSpec] = {
             wrist_frame="tip",
             frames=("link1", "link2", "link3", "tip"),
             poses={"home": (20.0, -30.0, 40.0)},
+            camera=((1.0, -1.5, 2.5), (0.8, 0.6, 0.0)),
+            triad_length=0.2,
         ),
         RobotSpec(
             name="planar_rpr",
@@ -141,6 +164,8 @@ ROBOTS: dict[str, RobotSpec] = {
             wrist_frame="tip",
             frames=("link1", "link2", "tip"),
             poses={"home": (30.0, 0.0, 45.0)},
+            camera=((1.0, -1.5, 2.5), (0.6, 0.7, 0.0)),
+            triad_length=0.2,
         ),
     )
 }

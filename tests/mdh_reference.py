@@ -45,8 +45,9 @@ def frames(q):
     return out
 
 
-def jacobian(q, p_6P=np.zeros(3)):
+def jacobian(q, p_6P=None):
     """6×6 Jacobian [v; ω] in {0} of the point P fixed in {6} (eq. 4.13)."""
+    p_6P = np.zeros(3) if p_6P is None else np.asarray(p_6P, dtype=float)
     Ts = frames(q)
     p = Ts[-1][:3, :3] @ p_6P + Ts[-1][:3, 3]
     J = np.zeros((6, 6))

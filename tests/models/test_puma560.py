@@ -6,12 +6,13 @@ the qA / qB values, the closed form of det J).
 
 import numpy as np
 import pytest
+
+from opspace.analysis import task_space as ts
+
 from conftest import bare_puma, random_puma_poses
 from mdh_reference import A3, D4, det_closed_form
 from mdh_reference import frames as mdh_frames
 from mdh_reference import jacobian as mdh_jacobian
-
-from opspace.analysis import task_space as ts
 
 DEG = np.pi / 180
 QA = np.array([0, -45, 135, 0, 0, 0]) * DEG
@@ -89,21 +90,53 @@ def test_tool_shift_matrix_moves_wrist_jacobian_to_tool(puma_tool):
 
 
 # Reference values (reference/README.md), valid AKB set, no tool, no motors.
-QA_JV = [[-0.1501, 0.3256, 0.0203, 0, 0, 0], [0.7384, 0, 0, 0, 0, 0],
-         [0, -0.7384, -0.4331, 0, 0, 0]]
+QA_JV = [
+    [-0.1501, 0.3256, 0.0203, 0, 0, 0],
+    [0.7384, 0, 0, 0, 0, 0],
+    [0, -0.7384, -0.4331, 0, 0, 0],
+]
 QA_JW = [[0, 0, 0, 1, 0, 1], [0, 1, 1, 0, 1, 0], [1, 0, 0, 0, 0, 0]]
 QA_G = [0, -35.5356, -8.4825, 0, -0.0283, 0]
-QA_M = {(1, 1): 3.19778, (1, 2): -0.47514, (1, 3): -0.00381, (2, 2): 2.62787,
-        (2, 3): 0.60800, (3, 3): 0.33624, (2, 5): 0.00277, (3, 5): 0.00189,
-        (4, 4): 0.00164, (4, 6): 0.00004, (5, 5): 0.00064, (6, 6): 0.00004,
-        (1, 4): 0, (1, 5): 0, (1, 6): 0}
-QB_JV = [[-0.1501, 0.6132, 0.3078, 0, 0, 0], [0, 0, 0, 0, 0, 0],
-         [0, 0, 0.3053, 0, 0, 0]]
+QA_M = {
+    (1, 1): 3.19778,
+    (1, 2): -0.47514,
+    (1, 3): -0.00381,
+    (2, 2): 2.62787,
+    (2, 3): 0.60800,
+    (3, 3): 0.33624,
+    (2, 5): 0.00277,
+    (3, 5): 0.00189,
+    (4, 4): 0.00164,
+    (4, 6): 0.00004,
+    (5, 5): 0.00064,
+    (6, 6): 0.00004,
+    (1, 4): 0,
+    (1, 5): 0,
+    (1, 6): 0,
+}
+QB_JV = [
+    [-0.1501, 0.6132, 0.3078, 0, 0, 0],
+    [0, 0, 0, 0, 0, 0],
+    [0, 0, 0.3053, 0, 0, 0],
+]
 QB_G = [0, -21.1835, 5.8697, 0, 0.0189, 0]
-QB_M = {(1, 1): 2.14514, (1, 2): -0.56860, (1, 3): -0.09726, (2, 2): 2.10048,
-        (2, 3): 0.34430, (3, 3): 0.33624, (1, 4): 0.00122, (1, 5): -0.00032,
-        (1, 6): 0.00003, (2, 5): 0.00195, (3, 5): 0.00189, (4, 4): 0.00164,
-        (4, 6): 0.00004, (5, 5): 0.00064, (6, 6): 0.00004}
+QB_M = {
+    (1, 1): 2.14514,
+    (1, 2): -0.56860,
+    (1, 3): -0.09726,
+    (2, 2): 2.10048,
+    (2, 3): 0.34430,
+    (3, 3): 0.33624,
+    (1, 4): 0.00122,
+    (1, 5): -0.00032,
+    (1, 6): 0.00003,
+    (2, 5): 0.00195,
+    (3, 5): 0.00189,
+    (4, 4): 0.00164,
+    (4, 6): 0.00004,
+    (5, 5): 0.00064,
+    (6, 6): 0.00004,
+}
 
 
 @pytest.mark.parametrize(
@@ -165,9 +198,11 @@ def test_drake_keeps_the_inertias_written_in_the_model(puma_bare):
         M_BBo_B = body.default_spatial_inertia()
         assert M_BBo_B.get_mass() == pytest.approx(mass)
         np.testing.assert_allclose(M_BBo_B.get_com(), com, atol=1e-15)
-        I_BBcm_B = M_BBo_B.CalcRotationalInertia().ShiftToCenterOfMass(
-            mass, M_BBo_B.get_com()
-        ).CopyToFullMatrix3()
+        I_BBcm_B = (
+            M_BBo_B.CalcRotationalInertia()
+            .ShiftToCenterOfMass(mass, M_BBo_B.get_com())
+            .CopyToFullMatrix3()
+        )
         np.testing.assert_allclose(I_BBcm_B, np.diag(moments), atol=1e-12)
 
 

@@ -1,0 +1,51 @@
+"""The ``opspace`` command.
+
+Subcommands grow with the project; each lives in its own module of
+``opspace.apps`` with ``add_arguments(parser)`` and ``main(args) -> int``.
+Errors a user can make (an unknown robot, a missing model file, a bad value)
+end the command with one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from opspace.diagrams.robots import UnknownRobotError
+from opspace.models import ModelFileNotFoundError
+
+from . import view
+
+#: (name, module, help) of every subcommand.
+SUBCOMMANDS = (("view", view, "show a robot model and its frames in Meshcat"),)
+
+USER_ERRORS = (UnknownRobotError, ModelFileNotFoundError, ValueError)
+
+
+def make_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="opspace",
+        description="Singularity-robust operational space control of a PUMA 560 "
+        "on a Nomad XR4000 (Drake).",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for name, module, help_text in SUBCOMMANDS:
+        sub = subparsers.add_parser(name, help=help_text, description=module.__doc__)
+        module.add_arguments(sub)
+        sub.set_defaults(_main=module.main)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = make_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args._main(args)
+    except USER_ERRORS as error:
+        print(f"opspace {args.command}: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,207 @@
+"""``opspace view``: show a robot model in Meshcat, with its frames.
+
+The viewer draws the model's illustration geometry and an RGB triad (x red,
+y green, z blue) for each frame of the robot's spec (the modified-DH link
+frames, ``ft_sensor`` and ``tool``), prints the Meshcat URL and what the pose
+means (the tool's position, det J and σ_min at the wrist point), and then
+either waits with joint sliders (interactive) or returns at once
+(``--no-wait``). ``--html FILE`` saves a self-contained page of the scene.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.visualization import AddFrameTriadIllustration
+
+from opspace.analysis import task_space as ts
+from opspace.diagrams.robots import add_robot, get_robot, pose_to_q, robot_names
+
+
+@dataclass
+class ViewResult:
+    """What ``view`` showed: the pose and a few numbers about it."""
+
+    robot: str
+    q: np.ndarray
+    p_WTool: np.ndarray
+    det_J_wrist: float
+    sigma_min_J_wrist: float
+    url: str
+    html: Path | None
+
+
+def resolve_pose(spec, plant, pose: str | None, q_values) -> np.ndarray:
+    """q from ``--pose NAME`` or ``--q ...`` (degrees / metres), not both."""
+    if pose is not None and q_values is not None:
+        raise ValueError("give either --pose or --q, not both")
+    if q_values is None:
+        return spec.pose(plant, pose)
+    values = np.asarray(q_values, dtype=float)
+    if values.shape != (plant.num_positions(),):
+        raise ValueError(
+            f"--q needs {plant.num_positions()} values for robot '{spec.name}' "
+            f"(degrees for revolute joints, metres for prismatic), got {values.size}"
+        )
+    return pose_to_q(plant, values)
+
+
+def view(
+    robot: str,
+    *,
+    pose: str | None = None,
+    q_values=None,
+    meshcat: Meshcat | None = None,
+    html: str | Path | None = None,
+    wait: bool = True,
+    show_frames: bool = True,
+    triad_length: float | None = None,
+    wait_timeout: float | None = None,
+    out=None,
+) -> ViewResult:
+    """Shows ``robot`` at a pose in Meshcat (see the module docstring)."""
+    out = sys.stdout if out is None else out
+    spec = get_robot(robot)
+    triad_length = spec.triad_length if triad_length is None else triad_length
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
+    add_robot(plant, robot)
+    if show_frames:
+        for name in spec.frames:
+            AddFrameTriadIllustration(
+                scene_graph=scene_graph,
+                frame=plant.GetFrameByName(name),
+                length=triad_length,
+                radius=triad_length / 25,
+            )
+    plant.Finalize()
+    q = resolve_pose(spec, plant, pose, q_values)
+    lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    outside = [i for i in range(q.size) if not lower[i] <= q[i] <= upper[i]]
+
+    if meshcat is None:
+        meshcat = Meshcat()
+    MeshcatVisualizer.AddToBuilder(
+        builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration)
+    )
+    diagram = builder.Build()
+    meshcat.SetTransform("/Grid", RigidTransform([0.0, 0.0, spec.floor_z]))
+    eye, target = spec.camera
+    meshcat.SetCameraPose(np.array(eye, dtype=float), np.array(target, dtype=float))
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q)
+
+    wrist = plant.GetFrameByName(spec.wrist_frame)
+    J = ts.jacobian(plant, plant_context, wrist)
+    sigma = np.linalg.svd(J, compute_uv=False)
+    det = float(np.linalg.det(J)) if J.shape[0] == J.shape[1] else float("nan")
+    p_WTool = (
+        plant.GetFrameByName(spec.operational_frame)
+        .CalcPoseInWorld(plant_context)
+        .translation()
+    )
+    diagram.ForcedPublish(context)
+
+    print(f"robot    {spec.name}: {spec.description}", file=out)
+    print(f"meshcat  {meshcat.web_url()}", file=out)
+    joints = [
+        plant.get_joint(i)
+        for i in plant.GetJointIndices()
+        if plant.get_joint(i).num_positions() == 1
+    ]
+    shown = ", ".join(
+        f"{j.name()}={_display(j, q[j.position_start()])}" for j in joints
+    )
+    print(f"q        {shown}", file=out)
+    print(
+        f"{spec.operational_frame:<8} at ({p_WTool[0]:.4f}, {p_WTool[1]:.4f}, "
+        f"{p_WTool[2]:.4f}) m in the world",
+        file=out,
+    )
+    if J.shape[0] == J.shape[1]:
+        print(f"det J    {det:.6g} (at the origin of {spec.wrist_frame})", file=out)
+    print(f"σ_min J  {sigma[-1]:.6g} of σ_max {sigma[0]:.6g}", file=out)
+    if outside:
+        names = ", ".join(joints[i].name() for i in outside if i < len(joints))
+        print(f"warning  outside the joint limits: {names}", file=out)
+
+    html_path = None
+    if html is not None:
+        html_path = Path(html)
+        html_path.parent.mkdir(parents=True, exist_ok=True)
+        html_path.write_text(meshcat.StaticHtml())
+        print(f"saved    {html_path}", file=out)
+
+    if wait:
+        from pydrake.multibody.meshcat import JointSliders
+
+        # JointSliders.Run sets the plant's positions from the sliders and
+        # publishes the diagram whenever they move.
+        sliders = JointSliders(meshcat, plant, initial_value=q)
+        print(
+            "waiting  move the joint sliders in Meshcat; press Escape, the Stop "
+            "button or Ctrl-C to quit",
+            file=out,
+        )
+        try:
+            sliders.Run(diagram, timeout=wait_timeout)
+        except KeyboardInterrupt:
+            pass
+        meshcat.DeleteAddedControls()
+    return ViewResult(
+        robot=spec.name,
+        q=q,
+        p_WTool=p_WTool,
+        det_J_wrist=det,
+        sigma_min_J_wrist=float(sigma[-1]),
+        url=meshcat.web_url(),
+        html=html_path,
+    )
+
+
+def _display(joint, value: float) -> str:
+    if joint.type_name() in ("revolute", "continuous"):
+        return f"{np.rad2deg(value):.4g}°"
+    return f"{value:.4g} m"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("robot", help=f"one of: {', '.join(robot_names())}")
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--pose", help="a named pose of the robot (default: home)")
+    group.add_argument(
+        "--q",
+        nargs="+",
+        type=float,
+        metavar="VALUE",
+        help="joint values in the model's order: degrees (revolute), metres "
+        "(prismatic)",
+    )
+    parser.add_argument("--html", help="save a self-contained Meshcat page here")
+    parser.add_argument(
+        "--no-wait",
+        action="store_true",
+        help="show, print and return at once (no sliders)",
+    )
+    parser.add_argument("--no-frames", action="store_true", help="hide the triads")
+
+
+def main(args: argparse.Namespace) -> int:
+    view(
+        args.robot,
+        pose=args.pose,
+        q_values=args.q,
+        html=args.html,
+        wait=not args.no_wait,
+        show_frames=not args.no_frames,
+    )
+    return 0

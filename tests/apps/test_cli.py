@@ -1,0 +1,66 @@
+"""The ``opspace`` command as a user runs it."""
+
+import subprocess
+import sys
+
+import pytest
+
+from opspace.apps.cli import main
+
+
+def _run(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "opspace.apps", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def test_help_lists_view():
+    result = _run("--help")
+    assert result.returncode == 0
+    assert "view" in result.stdout
+
+
+def test_view_prints_the_pose_and_saves_a_page(tmp_path, capsys):
+    html = tmp_path / "puma.html"
+    assert (
+        main(["view", "puma560", "--pose", "qA", "--no-wait", "--html", str(html)]) == 0
+    )
+    out = capsys.readouterr().out
+    assert "meshcat  http://" in out
+    assert "joint3=135°" in out
+    # qA is wrist-singular: det J (wrist point) vanishes
+    det_line = next(line for line in out.splitlines() if line.startswith("det J"))
+    assert abs(float(det_line.split()[2])) < 1e-9
+    text = html.read_text()
+    assert text.startswith("<!DOCTYPE html>") or "<html" in text[:200]
+    # the page carries the scene: much more than an empty Meshcat page
+    from pydrake.geometry import Meshcat
+
+    empty = len(Meshcat().StaticHtml())
+    assert len(text) > empty + 50_000
+
+
+def test_view_the_mobile_manipulator_with_explicit_q(capsys):
+    q = ["0.5", "-0.2", "30", "0", "-45", "135", "0", "30", "0"]
+    assert main(["view", "puma560_xr4000", "--q", *q, "--no-wait", "--no-frames"]) == 0
+    assert "base_x=0.5 m" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["view", "puma561", "--no-wait"], ["unknown robot 'puma561'"]),
+        (["view", "puma560", "--q", "1", "2", "--no-wait"], ["--q needs 6 values"]),
+        (["view", "puma560", "--pose", "qZ", "--no-wait"], ["no pose 'qZ'"]),
+    ],
+)
+def test_bad_input_is_one_line_naming_it(args, words):
+    result = _run(*args)
+    assert result.returncode == 2
+    lines = [line for line in result.stderr.splitlines() if "error" in line]
+    assert len(lines) == 1, result.stderr
+    for word in words:
+        assert word in lines[0]
