@@ -14,10 +14,22 @@ import sys
 from opspace.diagrams.robots import UnknownRobotError
 from opspace.models import ModelFileNotFoundError
 
-from . import view
+from . import run, view
 
-#: (name, module, help) of every subcommand.
-SUBCOMMANDS = (("view", view, "show a robot model and its frames in Meshcat"),)
+
+class _ListCommand:
+    """``opspace list``: the scenarios, one line each."""
+
+    add_arguments = staticmethod(run.list_arguments)
+    main = staticmethod(run.list_main)
+
+
+#: (name, module, help) of every subcommand; ScenarioError is a ValueError.
+SUBCOMMANDS = (
+    ("list", _ListCommand, "the scenarios, one line each"),
+    ("run", run, "run one scenario: metrics, logs, plots and a Meshcat replay"),
+    ("view", view, "show a robot model and its frames in Meshcat"),
+)
 
 USER_ERRORS = (UnknownRobotError, ModelFileNotFoundError, ValueError)
 

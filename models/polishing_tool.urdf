@@ -49,7 +49,7 @@
       <drake:proximity_properties>
         <drake:compliant_hydroelastic/>
         <drake:hydroelastic_modulus value="5.0e5"/>
-        <drake:mesh_resolution_hint value="0.008"/>
+        <drake:mesh_resolution_hint value="0.015"/>
         <drake:hunt_crossley_dissipation value="5.0"/>
         <drake:mu_dynamic value="0.3"/>
         <drake:mu_static value="0.3"/>

@@ -1,0 +1,156 @@
+"""The figures of a run (``metrics.json``), computed from its logs.
+
+Every function takes plain arrays (time along the last axis, as Drake's
+``VectorLog.data()``), so that the numbers can be recomputed from ``log.npz``.
+The keys and their meaning are the table of ``DESIGN.md`` (SI units, in the
+key's name); scenario-specific keys are documented in ``docs/metrics.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
+
+from opspace.analysis.task_space import orientation_error
+
+
+def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes) -> dict:
+    """Position and orientation errors on the axes under motion control.
+
+    Args:
+        p_WT: 3×N actual tool positions (world).
+        R_WT: N actual tool orientations (3×3 arrays).
+        X_desired: 7×N desired poses [x y z qw qx qy qz].
+        motion_axes: six 0/1 flags per tool axis (1 = motion control).
+
+    Returns:
+        e_p_T (3×N, m) and e_o_T (3×N, rad, dφ of 2.46), both expressed in the
+        tool frame with the force axes zeroed, and the three figures
+        position_error_max_m, position_error_rms_m, orientation_error_max_rad.
+    """
+    sigma = np.asarray(motion_axes, dtype=float)
+    N = p_WT.shape[1]
+    e_p = np.zeros((3, N))
+    e_o = np.zeros((3, N))
+    for k in range(N):
+        q = X_desired[3:, k]
+        R_d = RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix()
+        R = R_WT[k]
+        e_p[:, k] = sigma[:3] * (R.T @ (p_WT[:, k] - X_desired[:3, k]))
+        e_o[:, k] = sigma[3:] * (R.T @ orientation_error(R, R_d))
+    norm_p = np.linalg.norm(e_p, axis=0)
+    norm_o = np.linalg.norm(e_o, axis=0)
+    return {
+        "e_p_T": e_p,
+        "e_o_T": e_o,
+        "position_error_max_m": float(norm_p.max()),
+        "position_error_rms_m": float(np.sqrt(np.mean(norm_p**2))),
+        "orientation_error_max_rad": float(norm_o.max()),
+    }
+
+
+def torque_figures(tau) -> dict:
+    """Largest |τ| and largest change of τ between two control ticks."""
+    jumps = np.abs(np.diff(tau, axis=1)) if tau.shape[1] > 1 else np.zeros((1, 1))
+    return {
+        "torque_max_Nm": float(np.abs(tau).max()),
+        "torque_jump_max_Nm": float(jumps.max()),
+    }
+
+
+def settled_mask(t, change_times, first_contact, settle_time) -> np.ndarray:
+    """True where t is after first contact and outside every settling window."""
+    mask = t >= first_contact + settle_time
+    for tc in change_times:
+        mask &= ~((t >= tc) & (t < tc + settle_time))
+    return mask
+
+
+def force_figures(
+    t,
+    f_contact_T,
+    F_desired_T,
+    motion_axes,
+    *,
+    settle_time: float,
+    band: float,
+    contact_threshold: float,
+    f_measured_T=None,
+) -> dict:
+    """Force-control figures on the axes under force control.
+
+    Args:
+        t: N times [s].
+        f_contact_T: 6×N true wrench the tool exerts on the environment, in T.
+        F_desired_T: 6×N desired wrench, in T.
+        motion_axes: six 0/1 flags (0 = force control).
+        settle_time: window after each reference change and first contact [s].
+        band: half-width of the in-band test [N].
+        contact_threshold: contact is on while |f| exceeds this [N].
+        f_measured_T: 6×N measured wrench in T (optional, for the sensor's
+            own error figure).
+    """
+    axes = np.nonzero(1 - np.asarray(motion_axes))[0]
+    out: dict = {}
+    if axes.size == 0:
+        return out
+    force_norm = np.linalg.norm(f_contact_T[:3], axis=0)
+    in_contact = force_norm > contact_threshold
+    if not np.any(in_contact):
+        out.update(contact_lost=True, first_contact_s=None)
+        return out
+    first = float(t[np.argmax(in_contact)])
+    changes = [
+        float(t[k])
+        for k in range(1, t.size)
+        if np.any(F_desired_T[:, k] != F_desired_T[:, k - 1])
+    ]
+    mask = settled_mask(t, changes, first, settle_time)
+    error = np.abs(F_desired_T[axes] - f_contact_T[axes]).max(axis=0)
+    after = t >= first
+    lost = bool(np.any(~in_contact[t >= first + settle_time]))
+    out.update(
+        first_contact_s=first,
+        contact_lost=lost,
+        force_error_settled_max_N=float(error[mask].max()) if mask.any() else None,
+        force_in_band_fraction=float(np.mean(error[after & in_contact] <= band)),
+    )
+    if f_measured_T is not None and mask.any():
+        measured_error = np.abs(F_desired_T[axes] - f_measured_T[axes]).max(axis=0)
+        out["force_error_measured_settled_max_N"] = float(measured_error[mask].max())
+    # Step figures: each change of the reference after first contact.
+    overshoots, settling = [], []
+    for tc in changes:
+        if tc < first:
+            continue
+        k0 = int(np.searchsorted(t, tc))
+        before = F_desired_T[axes, k0 - 1]
+        target = F_desired_T[axes, k0]
+        delta = target - before
+        nxt = [c for c in changes if c > tc]
+        end = nxt[0] if nxt else t[-1] + 1.0
+        window = (t >= tc) & (t < end)
+        f_win = f_contact_T[axes][:, window]
+        signed = (f_win - target[:, None]) * np.sign(delta)[:, None]
+        overshoots.append(float(max(signed.max(), 0.0)))
+        err_win = np.abs(f_win - target[:, None]).max(axis=0)
+        outside = np.nonzero(err_win > band)[0]
+        t_win = t[window]
+        settling.append(float(t_win[outside[-1]] - tc) if outside.size else 0.0)
+    if overshoots:
+        out["force_step_overshoot_max_N"] = max(overshoots)
+        out["force_step_settling_time_max_s"] = max(settling)
+        out["force_step_count"] = len(overshoots)
+    return out
+
+
+def tool_normal_angle_max_deg(R_WT, normals_W, in_contact) -> float | None:
+    """Largest angle between the tool's z axis and the inward surface normal
+    (-n) while in contact [deg]."""
+    angles = [
+        np.degrees(np.arccos(np.clip(-(R[:, 2] @ n), -1.0, 1.0)))
+        for R, n, c in zip(R_WT, normals_W, in_contact, strict=True)
+        if c
+    ]
+    return float(max(angles)) if angles else None

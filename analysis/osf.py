@@ -1,0 +1,223 @@
+"""The unified force and motion control law of the OSF (thesis ch. 2), as
+plain functions that the ``OperationalSpaceController`` LeafSystem calls.
+
+With the task specification Ω, Ω̄ (2.14-2.16) and the command accelerations
+f*_motion (2.2), f*_force (2.8):
+
+    f = Λ Ω f*_motion + μ + p + Λ Ω̄ f*_force - Ω̄ f_sensor        (2.11-2.13)
+    τ = Jᵀ f + Nᵀ τ0,   N = I - J̄ J                               (2.1)
+    δq = J̄ δx + N δq0                                             (Table 8.1)
+
+Two hooks let later chapters change the task without touching the law:
+
+* a :class:`TaskReduction` (ch. 5) re-expresses the task rows in a singular
+  frame S (a rotation ``R_SW``, e.g. blockdiag(⁰R₄ᵀ, ⁰R₄ᵀ) or Uᵀ of the SVD)
+  and keeps only the non-degenerate rows: J_r = P R_SW J, f*_r = P R_SW f*;
+* :class:`VirtualJoints` (ch. 7) append columns to J (virtual joints, 7.14,
+  7.18) with their own inertia A_v, so that the law runs on
+  J_a = [J, J_v], A_a = blockdiag(A, A_v) and returns the virtual joints'
+  torque separately.
+
+All task vectors are [v; ω] / [f; m], expressed in the world W.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import block_diag
+
+from opspace.analysis.task_space import (
+    dynamically_consistent_inverse,
+    null_space_projector,
+    operational_space_inertia,
+    rotation_to_6d,
+    skew,
+)
+
+__all__ = [
+    "OsfResult",
+    "TaskReduction",
+    "VirtualJoints",
+    "compute_osf",
+    "selection_matrices",
+    "wrench_at_point",
+]
+
+
+def selection_matrices(R_WT, motion_axes) -> tuple[np.ndarray, np.ndarray]:
+    """Ω and Ω̄ of eq. 2.14 for the tool frame T.
+
+    Args:
+        R_WT: orientation of T in W (RotationMatrix or 3×3).
+        motion_axes: six flags [σFX σFY σFZ σMX σMY σMZ] in the tool frame,
+            1 (True) = motion control along / about that axis of T, 0 =
+            force (moment) control (2.15-2.16).
+
+    Returns:
+        (Ω, Ω̄), both 6×6 in W, Ω = blockdiag(R S_F Rᵀ, R S_M Rᵀ), Ω̄ = I - Ω.
+    """
+    sigma = np.asarray(motion_axes, dtype=float).reshape(6)
+    if not np.all((sigma == 0.0) | (sigma == 1.0)):
+        raise ValueError(f"motion_axes must be 0/1 flags, got {list(sigma)}")
+    R6 = rotation_to_6d(R_WT)
+    Omega = R6 @ np.diag(sigma) @ R6.T
+    return Omega, R6 @ np.diag(1.0 - sigma) @ R6.T
+
+
+def wrench_at_point(F_S_S, R_WS, p_SP_W) -> np.ndarray:
+    """Shifts a wrench [f; m] given at the origin of S, expressed in S, to the
+    point P and expresses it in W: f_W = R_WS f_S, m_P = R_WS m_S + p_PS × f_W."""
+    F = np.asarray(F_S_S, dtype=float).reshape(6)
+    R = R_WS.matrix() if hasattr(R_WS, "matrix") else np.asarray(R_WS)
+    f_W = R @ F[:3]
+    m_W = R @ F[3:] + skew(-np.asarray(p_SP_W, dtype=float)) @ f_W
+    return np.concatenate([f_W, m_W])
+
+
+@dataclass(frozen=True)
+class TaskReduction:
+    """Removal of degenerate task rows in a singular frame S (ch. 5, 5.4-5.8).
+
+    Attributes:
+        R_SW: 6×6 orthogonal matrix taking world-expressed task rows into S.
+        keep: six flags, True for the rows of S that stay in the task.
+    """
+
+    R_SW: np.ndarray
+    keep: np.ndarray
+
+    def __post_init__(self):
+        R = np.asarray(self.R_SW, dtype=float)
+        keep = np.asarray(self.keep, dtype=bool).reshape(-1)
+        if R.shape != (6, 6) or keep.shape != (6,):
+            raise ValueError("TaskReduction needs a 6×6 R_SW and six keep flags")
+        if not np.allclose(R @ R.T, np.eye(6), atol=1e-9):
+            raise ValueError("TaskReduction.R_SW must be orthogonal")
+        object.__setattr__(self, "R_SW", R)
+        object.__setattr__(self, "keep", keep)
+
+    @property
+    def P(self) -> np.ndarray:
+        """The m×6 row selection composed with the rotation: P R_SW."""
+        return self.R_SW[self.keep]
+
+
+@dataclass(frozen=True)
+class VirtualJoints:
+    """Virtual joints appended to the Jacobian (ch. 7).
+
+    Attributes:
+        J_v: 6×k columns [v; ω] in W (7.14, 7.18).
+        A_v: k×k virtual inertia (7.3.3), symmetric positive definite.
+        tau0_v: k null-space torque on the virtual joints (e.g. the potential
+            that holds them at zero, 7.15, 7.19).
+        dq0_v: k null-space velocity on the virtual joints (velocity dual).
+    """
+
+    J_v: np.ndarray
+    A_v: np.ndarray
+    tau0_v: np.ndarray
+    dq0_v: np.ndarray
+
+
+@dataclass(frozen=True)
+class OsfResult:
+    """Output of :func:`compute_osf`.
+
+    Attributes:
+        tau: n joint torques (physical joints) before any effort limit.
+        tau_virtual: k virtual-joint torques (empty without virtual joints).
+        dq: n joint velocity command δq (velocity dual).
+        dq_virtual: k virtual-joint velocities of the velocity dual.
+        f: the task force, in the (reduced) task coordinates.
+        J: the effective m×(n+k) task Jacobian the law ran on.
+        Lambda, Jbar, N: its Λ, J̄, N.
+    """
+
+    tau: np.ndarray
+    tau_virtual: np.ndarray
+    dq: np.ndarray
+    dq_virtual: np.ndarray
+    f: np.ndarray
+    J: np.ndarray
+    Lambda: np.ndarray
+    Jbar: np.ndarray
+    N: np.ndarray
+
+
+def compute_osf(
+    J: np.ndarray,
+    Jdot_v: np.ndarray,
+    A: np.ndarray,
+    b: np.ndarray,
+    g: np.ndarray,
+    f_star: np.ndarray,
+    f_feedforward: np.ndarray,
+    tau0: np.ndarray,
+    dx: np.ndarray | None = None,
+    dq0: np.ndarray | None = None,
+    *,
+    reduction: TaskReduction | None = None,
+    virtual: VirtualJoints | None = None,
+    rcond: float = 1e-12,
+    on_singular: str = "raise",
+) -> OsfResult:
+    """τ = Jᵀ (Λ f* + μ + p + f_ff) + Nᵀ τ0 and δq = J̄ δx + N δq0.
+
+    Args:
+        J: 6×n task Jacobian [v; ω] in W.
+        Jdot_v: J̇q̇ (6).
+        A, b, g: joint-space inertia, Coriolis/centrifugal, gravity (holding).
+        f_star: Ω f*_motion + Ω̄ f*_force (6, accelerations, in W).
+        f_feedforward: force added after Λ, e.g. -Ω̄ f_sensor (6, in W).
+        tau0: n null-space torque (2.1).
+        dx: task velocity command for the velocity dual (6, in W); zero if None.
+        dq0: n null-space velocity for the velocity dual; zero if None.
+        reduction: rows to keep in a singular frame (ch. 5).
+        virtual: virtual joints to append (ch. 7).
+        rcond, on_singular: passed to :func:`operational_space_inertia`.
+    """
+    n = A.shape[0]
+    dx = np.zeros(6) if dx is None else np.asarray(dx, dtype=float)
+    dq0 = np.zeros(n) if dq0 is None else np.asarray(dq0, dtype=float)
+    P = np.eye(6) if reduction is None else reduction.P
+    J_task = P @ J
+    Jdot_v_task = P @ Jdot_v
+    f_star_task = P @ f_star
+    f_ff_task = P @ f_feedforward
+    dx_task = P @ dx
+    A_task, b_task, g_task = A, b, g
+    tau0_task, dq0_task = tau0, dq0
+    k = 0
+    if virtual is not None:
+        J_v = np.asarray(virtual.J_v, dtype=float).reshape(6, -1)
+        k = J_v.shape[1]
+        J_task = np.hstack([J_task, P @ J_v])
+        A_task = block_diag(A, np.asarray(virtual.A_v, dtype=float).reshape(k, k))
+        b_task = np.concatenate([b, np.zeros(k)])
+        g_task = np.concatenate([g, np.zeros(k)])
+        tau0_task = np.concatenate([tau0, np.asarray(virtual.tau0_v, dtype=float)])
+        dq0_task = np.concatenate([dq0, np.asarray(virtual.dq0_v, dtype=float)])
+    Lambda = operational_space_inertia(
+        J_task, A_task, rcond=rcond, on_singular=on_singular
+    )
+    Jbar = dynamically_consistent_inverse(J_task, A_task, Lambda)
+    N = null_space_projector(J_task, Jbar)
+    mu = Jbar.T @ b_task - Lambda @ Jdot_v_task  # (2.5)
+    p = Jbar.T @ g_task  # (2.5)
+    f = Lambda @ f_star_task + mu + p + f_ff_task  # (2.11-2.13)
+    tau_all = J_task.T @ f + N.T @ tau0_task  # (2.1)
+    dq_all = Jbar @ dx_task + N @ dq0_task  # (Table 8.1)
+    return OsfResult(
+        tau=tau_all[:n],
+        tau_virtual=tau_all[n:],
+        dq=dq_all[:n],
+        dq_virtual=dq_all[n:],
+        f=f,
+        J=J_task,
+        Lambda=Lambda,
+        Jbar=Jbar,
+        N=N,
+    )

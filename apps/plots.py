@@ -1,0 +1,81 @@
+"""The PNG plots of a run: tracking error, force, joint speeds, torques."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+AXES = ("x", "y", "z")
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_tracking(out: Path, t, e_p_T, e_o_T, title: str) -> Path:
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for i, name in enumerate(AXES):
+        a1.plot(t, 1e3 * e_p_T[i], label=f"{name} (tool)")
+        a2.plot(t, e_o_T[i], label=f"dφ {name} (tool)")
+    a1.set_ylabel("position error [mm]")
+    a2.set_ylabel("orientation error dφ [rad]")
+    a2.set_xlabel("time [s]")
+    a1.set_title(f"{title}: tracking error on the motion axes")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+        a.legend(loc="upper right", fontsize=8)
+    return _save(fig, out / "tracking_error.png")
+
+
+def plot_force(out: Path, t, F_desired_T, f_true_T, f_measured_T, axes, title) -> Path:
+    names = ("fx", "fy", "fz", "mx", "my", "mz")
+    units = ("N", "N", "N", "N m", "N m", "N m")
+    fig, plots = plt.subplots(
+        len(axes), 1, figsize=(8, 2.6 * len(axes) + 0.6), sharex=True, squeeze=False
+    )
+    for a, i in zip(plots[:, 0], axes, strict=True):
+        a.plot(t, f_measured_T[i], color="0.7", lw=0.8, label="measured (filtered)")
+        a.plot(t, f_true_T[i], color="C0", label="true contact")
+        a.plot(t, F_desired_T[i], "k--", lw=1.2, label="desired")
+        a.set_ylabel(f"{names[i]} on the surface [{units[i]}]")
+        a.grid(True, alpha=0.3)
+        a.legend(loc="lower right", fontsize=8)
+    plots[0, 0].set_title(f"{title}: contact wrench in the tool frame")
+    plots[-1, 0].set_xlabel("time [s]")
+    return _save(fig, out / "force.png")
+
+
+def plot_joint_speeds(out: Path, t, v, names, title) -> Path:
+    fig, a = plt.subplots(figsize=(8, 4))
+    for i, name in enumerate(names):
+        a.plot(t, v[i], label=name)
+    a.set_xlabel("time [s]")
+    a.set_ylabel("joint speed [rad/s, m/s]")
+    a.set_title(f"{title}: joint speeds")
+    a.grid(True, alpha=0.3)
+    a.legend(loc="upper right", fontsize=8, ncol=3)
+    return _save(fig, out / "joint_speeds.png")
+
+
+def plot_torques(out: Path, t, tau, limits, names, title) -> Path:
+    fig, plots = plt.subplots(
+        len(names), 1, figsize=(8, 1.5 * len(names) + 0.6), sharex=True, squeeze=False
+    )
+    for a, i in zip(plots[:, 0], range(len(names)), strict=True):
+        a.plot(t, tau[i], lw=1.0)
+        if np.isfinite(limits[i]):
+            a.axhline(limits[i], color="r", lw=0.8, ls=":")
+            a.axhline(-limits[i], color="r", lw=0.8, ls=":")
+        a.set_ylabel(f"{names[i]}\n[N m]", fontsize=8)
+        a.grid(True, alpha=0.3)
+    plots[0, 0].set_title(f"{title}: commanded torques (dotted: effort limits)")
+    plots[-1, 0].set_xlabel("time [s]")
+    return _save(fig, out / "torques.png")

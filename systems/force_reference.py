@@ -1,0 +1,54 @@
+"""ForceReference: the desired contact wrench, piecewise constant in time.
+
+.. pydrake_system::
+
+    name: ForceReference
+    output_ports:
+    - F_desired
+
+F_desired is the wrench the tool should exert on the environment, expressed
+in the tool frame T, ordered [f; m] (the controller's convention, 2.8-2.9).
+A list of steps (t_i, F_i) holds F_i from t_i on (F_0 before the first step
+time); ``ramp_time`` > 0 blends linearly from one value to the next over that
+time instead of jumping.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+
+class ForceReference(LeafSystem):
+    """See the module docstring.
+
+    Args:
+        steps: [(t_i, [fx fy fz mx my mz]), ...] with increasing t_i [s, N, N m].
+        ramp_time: blend time between values [s], ≥ 0.
+    """
+
+    def __init__(self, steps, ramp_time: float = 0.0):
+        super().__init__()
+        if not steps:
+            raise ValueError("force reference: at least one step is needed")
+        times = np.array([float(t) for t, _ in steps])
+        values = np.array([np.asarray(F, dtype=float).reshape(6) for _, F in steps])
+        if np.any(np.diff(times) <= 0):
+            raise ValueError("force reference: step times must increase")
+        if ramp_time < 0:
+            raise ValueError(f"force reference: ramp_time must be ≥ 0, got {ramp_time}")
+        self._times, self._values, self._ramp = times, values, float(ramp_time)
+        self.DeclareVectorOutputPort("F_desired", 6, self._calc)
+
+    def value_at(self, t: float) -> np.ndarray:
+        """F_desired at time t."""
+        i = int(np.searchsorted(self._times, t, side="right")) - 1
+        if i < 0:
+            return self._values[0].copy()
+        if self._ramp > 0 and i > 0 and t - self._times[i] < self._ramp:
+            w = (t - self._times[i]) / self._ramp
+            return (1 - w) * self._values[i - 1] + w * self._values[i]
+        return self._values[i].copy()
+
+    def _calc(self, context, output) -> None:
+        output.SetFromVector(self.value_at(context.get_time()))

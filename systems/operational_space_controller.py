@@ -1,0 +1,437 @@
+"""OperationalSpaceController: unified force and motion control (thesis ch. 2).
+
+.. pydrake_system::
+
+    name: OperationalSpaceController
+    input_ports:
+    - estimated_state
+    - X_WT_desired
+    - V_WT_desired
+    - A_WT_desired
+    - F_desired
+    - wrench_measured
+    - tau0 (optional)
+    - dq0 (optional)
+    - task_reduction (optional)
+    - virtual_joints (optional)
+    output_ports:
+    - generalized_force
+    - velocity_command
+    - diagnostics
+    - virtual_generalized_force (with virtual joints)
+
+At each tick (default 1 kHz) the controller reads the state, evaluates its
+*own* model of the robot (``controller_plant``: never the simulated plant's
+context; it may carry parameter error) and computes
+
+* the motion law (2.2) on the pose error e = [p - p_d; dφ] (2.46) in W:
+  f*_motion = A_d - Kv (V - V_d) - Kp e, Kp = ω_n², Kv = 2 ζ ω_n;
+* the force law (2.8), PI with anti-windup (clamped, and integrating only in
+  contact and while τ is not saturated), in the tool frame T on the axes
+  under force control, plus a velocity damping on those axes (Khatib 1987
+  damps the force-controlled directions; the thesis's 2.8 leaves it out):
+  f*_force = Kp_f e_f + Ki_f ∫ e_f dt - Kv_f V, e_f = F_d - f_contact,
+  f_contact = -f_sensor (2.9);
+* f = Λ Ω f*_motion + μ + p + Λ Ω̄ f*_force + Ω̄ f_contact (2.11-2.13; the
+  measured contact wrench is fed forward on the force axes only, so that
+  contact friction and sensor noise do not enter the motion axes; the
+  ``force_feedforward`` option selects measured / desired / none);
+* τ = Jᵀ f + Nᵀ τ0 (2.1) with the dynamically consistent J̄ (2.44), τ0 from
+  the ``tau0`` port plus the built-in posture potential τ0 = -A ∇v0 (5.3),
+  v0 = ½ k_p |q - q_d|², with joint damping -A k_d q̇;
+* the velocity dual δq = J̄ δx + N δq0 (Table 8.1), δx = Ω (V_d - K_x e),
+  δq0 = -k_p (q - q_d) + the ``dq0`` port, for velocity-controlled joints;
+* effort limits from the controller model's actuators, with saturation
+  reported.
+
+The optional ``task_reduction`` port (a :class:`~opspace.analysis.osf.TaskReduction`,
+ch. 5) and ``virtual_joints`` port (a :class:`~opspace.analysis.osf.VirtualJoints`,
+ch. 7) change the task Jacobian without changing this law.
+
+``diagnostics`` holds, in order (:data:`DIAGNOSTICS_NAMES`): the pose error
+[v; ω] (6) in W, the force error e_f (6) in T on the force axes, σ_min of J,
+the condition number of Λ, a saturation flag and a flag that Λ had to be
+pseudo-inverted (exact singularity).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from opspace.analysis import task_space as ts
+from opspace.analysis.osf import (
+    TaskReduction,
+    VirtualJoints,
+    compute_osf,
+    selection_matrices,
+    wrench_at_point,
+)
+
+DIAGNOSTICS_NAMES = (
+    "e_vx",
+    "e_vy",
+    "e_vz",
+    "e_wx",
+    "e_wy",
+    "e_wz",
+    "ef_fx",
+    "ef_fy",
+    "ef_fz",
+    "ef_mx",
+    "ef_my",
+    "ef_mz",
+    "sigma_min_J",
+    "cond_Lambda",
+    "saturated",
+    "singular",
+)
+
+
+@dataclass
+class OperationalSpaceControllerConfig:
+    """Parameters of the OperationalSpaceController (defaults: thesis §8.3)."""
+
+    # Control period [s]: 1 kHz.
+    period: float = 0.001
+    # The operational point's frame and the F/T sensor's frame (model names).
+    operational_frame: str = "tool"
+    sensor_frame: str = "ft_sensor"
+    # Motion law (2.2): Kp = ω_n², Kv = 2 ζ ω_n. §8.3: ω_n = 45 rad/s,
+    # "slightly underdamped".
+    natural_frequency: float = 45.0  # [rad/s]
+    damping_ratio: float = 0.8  # [-]
+    # Task specification (2.15-2.16), per axis of the tool frame
+    # [x y z rx ry rz]: 1 = motion control, 0 = force / moment control.
+    motion_axes: list[int] = field(default_factory=lambda: [1, 1, 1, 1, 1, 1])
+    # Force law (2.8) on the force axes: f* = kp e_f + ki ∫e_f - kv V.
+    force_kp: float = 0.5  # [(m/s²)/N] (and (rad/s²)/(N m) on moment axes)
+    force_ki: float = 5.0  # [(m/s²)/(N s)]
+    force_kv: float = 40.0  # [1/s] velocity damping on the force axes
+    force_integral_limit: float = 10.0  # [N s] anti-windup clamp per axis
+    # The integral only runs while the measured contact force exceeds this
+    # [N] (no windup during the approach in free space).
+    force_integral_threshold: float = 1.0
+    # Feed-forward on the force axes: "measured" (2.13, -Ω̄ f_sensor),
+    # "desired" (Ω̄ F_d) or "none".
+    force_feedforward: str = "measured"
+    # Null-space posture (5.3): τ0 = -A (kp (q - q_d) + kd q̇); empty
+    # posture_q means the initial configuration.
+    posture_kp: float = 0.0  # [1/s²]
+    posture_kd: float = 0.0  # [1/s]
+    posture_q: list[float] = field(default_factory=list)  # [rad, m]
+    # Velocity dual (Table 8.1): δx = Ω (V_d - velocity_gain e).
+    velocity_gain: float = 10.0  # [1/s]
+    # Clip τ to the actuators' effort limits.
+    apply_effort_limits: bool = True
+    # Rank threshold for Λ (see task_space.operational_space_inertia).
+    rcond: float = 1e-12
+
+    def validate(self, prefix: str = "controller") -> None:
+        """Raises ValueError naming the first bad field."""
+        for name in (
+            "natural_frequency",
+            "damping_ratio",
+            "force_kp",
+            "force_ki",
+            "force_kv",
+            "force_integral_limit",
+            "force_integral_threshold",
+            "posture_kp",
+            "posture_kd",
+            "velocity_gain",
+        ):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"{prefix}.{name} must be ≥ 0, got {value}")
+        if not self.period > 0:
+            raise ValueError(f"{prefix}.period must be > 0, got {self.period}")
+        if len(self.motion_axes) != 6 or any(v not in (0, 1) for v in self.motion_axes):
+            raise ValueError(
+                f"{prefix}.motion_axes must be six 0/1 flags, got {self.motion_axes}"
+            )
+        if self.force_feedforward not in ("measured", "desired", "none"):
+            raise ValueError(
+                f"{prefix}.force_feedforward must be measured, desired or none, "
+                f"got {self.force_feedforward!r}"
+            )
+
+
+class OperationalSpaceController(LeafSystem):
+    """See the module docstring.
+
+    Args:
+        controller_plant: the controller's own finalized MultibodyPlant of the
+            robot (with the tool), possibly with parameter error.
+        config: an :class:`OperationalSpaceControllerConfig`.
+        num_virtual_joints: k > 0 declares the ``virtual_generalized_force``
+            output; the ``virtual_joints`` input must then carry k columns.
+        controller_context: optional context of ``controller_plant`` carrying
+            modified parameters (e.g. scaled masses); default its default one.
+    """
+
+    def __init__(
+        self,
+        controller_plant,
+        config: OperationalSpaceControllerConfig | None = None,
+        num_virtual_joints: int = 0,
+        controller_context=None,
+    ):
+        super().__init__()
+        self._config = config = config or OperationalSpaceControllerConfig()
+        config.validate()
+        self._plant = controller_plant
+        self._plant_context = (
+            controller_plant.CreateDefaultContext()
+            if controller_context is None
+            else controller_context
+        )
+        for name in (config.operational_frame, config.sensor_frame):
+            if not controller_plant.HasFrameNamed(name):
+                raise ValueError(
+                    f"controller: frame '{name}' is not in the controller's model"
+                )
+        self._frame_T = controller_plant.GetFrameByName(config.operational_frame)
+        self._frame_S = controller_plant.GetFrameByName(config.sensor_frame)
+        nq, nv = controller_plant.num_positions(), controller_plant.num_velocities()
+        self._nq, self._nv = nq, nv
+        self._k = int(num_virtual_joints)
+        # X_ST is fixed (tool and sensor on one body chain): compute it once.
+        self._X_ST = self._frame_T.CalcPose(self._plant_context, self._frame_S)
+        # Effort limits in generalized-velocity order.
+        B = controller_plant.MakeActuationMatrix()
+        limits = np.full(controller_plant.num_actuators(), np.inf)
+        for i, index in enumerate(controller_plant.GetJointActuatorIndices()):
+            limits[i] = controller_plant.get_joint_actuator(index).effort_limit()
+        self._effort_limit = np.full(nv, np.inf)
+        rows, cols = np.nonzero(B)
+        self._effort_limit[rows] = limits[cols]
+        self._sigma = np.asarray(config.motion_axes, dtype=float)
+        wn, zeta = config.natural_frequency, config.damping_ratio
+        self._kp, self._kv = wn**2, 2.0 * zeta * wn
+        self._posture_q = (
+            np.asarray(config.posture_q, dtype=float) if config.posture_q else None
+        )
+        if self._posture_q is not None and self._posture_q.shape != (nq,):
+            raise ValueError(
+                f"controller.posture_q needs {nq} values, got {self._posture_q.size}"
+            )
+
+        # Inputs.
+        self._state_port = self.DeclareVectorInputPort("estimated_state", nq + nv)
+        self._X_port = self.DeclareAbstractInputPort(
+            "X_WT_desired", AbstractValue.Make(RigidTransform())
+        )
+        self._V_port = self.DeclareVectorInputPort("V_WT_desired", 6)
+        self._A_port = self.DeclareVectorInputPort("A_WT_desired", 6)
+        self._Fd_port = self.DeclareVectorInputPort("F_desired", 6)
+        self._F_port = self.DeclareVectorInputPort("wrench_measured", 6)
+        self._tau0_port = self.DeclareVectorInputPort("tau0", nv)
+        self._dq0_port = self.DeclareVectorInputPort("dq0", nv)
+        self._reduction_port = self.DeclareAbstractInputPort(
+            "task_reduction", AbstractValue.Make(_NoReduction())
+        )
+        self._virtual_port = self.DeclareAbstractInputPort(
+            "virtual_joints", AbstractValue.Make(_NoVirtualJoints())
+        )
+
+        # State: one group per output, plus the force integral.
+        self._tau_index = self.DeclareDiscreteState(nv)
+        self._dq_index = self.DeclareDiscreteState(nv)
+        self._diag_index = self.DeclareDiscreteState(len(DIAGNOSTICS_NAMES))
+        self._integral_index = self.DeclareDiscreteState(6)
+        self._q_initial_index = self.DeclareDiscreteState(nq + 1)  # [q0, set?]
+        self.DeclareStateOutputPort("generalized_force", self._tau_index)
+        self.DeclareStateOutputPort("velocity_command", self._dq_index)
+        self.DeclareStateOutputPort("diagnostics", self._diag_index)
+        if self._k > 0:
+            self._tau_v_index = self.DeclareDiscreteState(self._k)
+            self.DeclareStateOutputPort("virtual_generalized_force", self._tau_v_index)
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=config.period, offset_sec=0.0, update=self._update
+        )
+        # Compute the first command at initialization, so that the plant's
+        # first step is not taken with zero torque.
+        self.DeclareInitializationDiscreteUpdateEvent(self._update)
+
+    @property
+    def config(self) -> OperationalSpaceControllerConfig:
+        return self._config
+
+    @property
+    def controller_plant(self):
+        return self._plant
+
+    def _update(self, context, discrete_state) -> None:
+        cfg = self._config
+        plant, pc = self._plant, self._plant_context
+        x = self._state_port.Eval(context)
+        q, v = x[: self._nq], x[self._nq :]
+        plant.SetPositionsAndVelocities(pc, x)
+
+        # The q the posture potential holds (first tick's q unless given).
+        q_init = discrete_state.get_mutable_vector(self._q_initial_index)
+        if q_init.GetAtIndex(self._nq) == 0.0:
+            q_init.SetFromVector(np.concatenate([q, [1.0]]))
+        q_d = (
+            self._posture_q
+            if self._posture_q is not None
+            else q_init.value()[: self._nq]
+        )
+
+        # Model update (own model).
+        X_WT = self._frame_T.CalcPoseInWorld(pc)
+        R_WT = X_WT.rotation()
+        J = ts.jacobian(plant, pc, self._frame_T)
+        Jdot_v = ts.jacobian_dot_times_v(plant, pc, self._frame_T)
+        A = ts.mass_matrix(plant, pc)
+        b = ts.coriolis_vector(plant, pc)
+        g = ts.gravity_vector(plant, pc)
+        V_WT = J @ v
+
+        # Motion law (2.2) in W.
+        X_d = self._X_port.Eval(context)
+        e = np.concatenate(
+            [
+                X_WT.translation() - X_d.translation(),
+                ts.orientation_error(R_WT, X_d.rotation()),
+            ]
+        )
+        V_d = self._V_port.Eval(context)
+        A_d = self._A_port.Eval(context)
+        f_star_motion = A_d - self._kv * (V_WT - V_d) - self._kp * e
+
+        # Force law (2.8) in T.
+        Omega, Omega_bar = selection_matrices(R_WT, self._sigma)
+        R6_WT = ts.rotation_to_6d(R_WT)
+        X_WS = X_WT @ self._X_ST.inverse()
+        p_ST_W = X_WS.rotation() @ self._X_ST.translation()
+        f_sensor_W = wrench_at_point(
+            self._F_port.Eval(context), X_WS.rotation(), p_ST_W
+        )
+        f_contact_W = -f_sensor_W  # (2.9)
+        F_d_T = self._Fd_port.Eval(context)
+        force_axes = 1.0 - self._sigma
+        e_f_T = force_axes * (F_d_T - R6_WT.T @ f_contact_W)
+        integral = discrete_state.get_mutable_vector(self._integral_index)
+        saturated_before = bool(
+            context.get_discrete_state(self._diag_index).GetAtIndex(
+                DIAGNOSTICS_NAMES.index("saturated")
+            )
+        )
+        I_f = integral.value().copy()
+        in_contact = np.linalg.norm(f_contact_W[:3]) > cfg.force_integral_threshold
+        if in_contact and not saturated_before:  # conditional integration
+            I_f = np.clip(
+                I_f + cfg.period * e_f_T,
+                -cfg.force_integral_limit,
+                cfg.force_integral_limit,
+            )
+        integral.SetFromVector(I_f * force_axes)
+        V_T = R6_WT.T @ V_WT
+        f_star_force_T = force_axes * (
+            cfg.force_kp * e_f_T + cfg.force_ki * I_f - cfg.force_kv * V_T
+        )
+        f_star = Omega @ f_star_motion + R6_WT @ f_star_force_T
+        if cfg.force_feedforward == "measured":
+            f_ff = Omega_bar @ f_contact_W
+        elif cfg.force_feedforward == "desired":
+            f_ff = R6_WT @ (force_axes * F_d_T)
+        else:
+            f_ff = np.zeros(6)
+
+        # Null space (5.3) and the velocity dual's inputs.
+        tau0 = -A @ (cfg.posture_kp * (q - q_d) + cfg.posture_kd * v)
+        dq0 = -cfg.posture_kp * (q - q_d)
+        if self._tau0_port.HasValue(context):
+            tau0 = tau0 + self._tau0_port.Eval(context)
+        if self._dq0_port.HasValue(context):
+            dq0 = dq0 + self._dq0_port.Eval(context)
+        dx = Omega @ (V_d - cfg.velocity_gain * e)
+
+        reduction = None
+        if self._reduction_port.HasValue(context):
+            value = self._reduction_port.Eval(context)
+            reduction = value if isinstance(value, TaskReduction) else None
+        virtual = None
+        if self._virtual_port.HasValue(context):
+            value = self._virtual_port.Eval(context)
+            virtual = value if isinstance(value, VirtualJoints) else None
+        if self._k > 0 and virtual is None:
+            raise RuntimeError(
+                "controller: declared with virtual joints but 'virtual_joints' "
+                "carries none"
+            )
+
+        singular = 0.0
+        try:
+            result = compute_osf(
+                J,
+                Jdot_v,
+                A,
+                b,
+                g,
+                f_star,
+                f_ff,
+                tau0,
+                dx,
+                dq0,
+                reduction=reduction,
+                virtual=virtual,
+                rcond=cfg.rcond,
+            )
+        except ts.SingularTaskError:
+            singular = 1.0
+            result = compute_osf(
+                J,
+                Jdot_v,
+                A,
+                b,
+                g,
+                f_star,
+                f_ff,
+                tau0,
+                dx,
+                dq0,
+                reduction=reduction,
+                virtual=virtual,
+                rcond=cfg.rcond,
+                on_singular="pinv",
+            )
+
+        tau = result.tau
+        saturated = 0.0
+        if cfg.apply_effort_limits:
+            clipped = np.clip(tau, -self._effort_limit, self._effort_limit)
+            saturated = float(np.any(clipped != tau))
+            tau = clipped
+        discrete_state.get_mutable_vector(self._tau_index).SetFromVector(tau)
+        discrete_state.get_mutable_vector(self._dq_index).SetFromVector(result.dq)
+        if self._k > 0:
+            discrete_state.get_mutable_vector(self._tau_v_index).SetFromVector(
+                result.tau_virtual
+            )
+        sigma_J = np.linalg.svd(result.J, compute_uv=False)
+        eig = np.linalg.eigvalsh(0.5 * (result.Lambda + result.Lambda.T))
+        cond = eig[-1] / eig[0] if eig[0] > 0 else np.inf
+        diagnostics = np.concatenate(
+            [e, e_f_T, [sigma_J[-1], cond, saturated, singular]]
+        )
+        discrete_state.get_mutable_vector(self._diag_index).SetFromVector(diagnostics)
+
+
+class _NoReduction:
+    """Default value of the ``task_reduction`` port: the full task."""
+
+
+class _NoVirtualJoints:
+    """Default value of the ``virtual_joints`` port: no virtual joints."""
+
+
+__all__ = [
+    "DIAGNOSTICS_NAMES",
+    "OperationalSpaceController",
+    "OperationalSpaceControllerConfig",
+]

@@ -1,0 +1,53 @@
+"""TaskTrajectory: samples a task-space reference for the controller.
+
+.. pydrake_system::
+
+    name: TaskTrajectory
+    output_ports:
+    - X_WT_desired
+    - V_WT_desired
+    - A_WT_desired
+
+Wraps any object with ``evaluate(t) -> TaskSample``
+(``opspace.analysis.trajectories``: quintic point-to-point, ellipse,
+sinusoid, hold). X_WT_desired is a RigidTransform; V and A are 6-vectors
+[v; ω] in the world.
+"""
+
+from __future__ import annotations
+
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+
+class TaskTrajectory(LeafSystem):
+    """See the module docstring.
+
+    Args:
+        trajectory: an object with ``evaluate(t) -> TaskSample``.
+    """
+
+    def __init__(self, trajectory):
+        super().__init__()
+        self._trajectory = trajectory
+        self.DeclareAbstractOutputPort(
+            "X_WT_desired",
+            lambda: AbstractValue.Make(RigidTransform()),
+            self._calc_pose,
+        )
+        self.DeclareVectorOutputPort("V_WT_desired", 6, self._calc_velocity)
+        self.DeclareVectorOutputPort("A_WT_desired", 6, self._calc_acceleration)
+
+    @property
+    def trajectory(self):
+        return self._trajectory
+
+    def _calc_pose(self, context, output) -> None:
+        output.set_value(self._trajectory.evaluate(context.get_time()).X_WT)
+
+    def _calc_velocity(self, context, output) -> None:
+        output.SetFromVector(self._trajectory.evaluate(context.get_time()).V_WT_W)
+
+    def _calc_acceleration(self, context, output) -> None:
+        output.SetFromVector(self._trajectory.evaluate(context.get_time()).A_WT_W)

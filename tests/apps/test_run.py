@@ -1,0 +1,104 @@
+"""``opspace run`` as a user runs it: short smoke runs of each scenario."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from opspace.apps.cli import main
+
+
+def test_free_motion_smoke_run_writes_everything(tmp_path, capsys):
+    out = tmp_path / "free"
+    code = main(["run", "free_motion", "--duration", "1.2", "--out", str(out)])
+    assert code == 0
+    for name in (
+        "metrics.json",
+        "log.npz",
+        "tracking_error.png",
+        "joint_speeds.png",
+        "torques.png",
+        "replay.html",
+    ):
+        assert (out / name).is_file(), name
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["partial"] is False
+    assert metrics["simulated_time_s"] == pytest.approx(1.2, abs=2e-3)
+    # the exact model tracks the quintic to well under the 0.5 mm target
+    assert metrics["position_error_max_m"] < 5e-4
+    assert metrics["orientation_error_max_rad"] < 2e-3
+    # the motion has started: the tool moved and the joints turned
+    assert metrics["joint_speed_max_rad_s"] > 0.05
+    log = np.load(out / "log.npz")
+    assert log["state"].shape[0] == 12
+    text = capsys.readouterr().out
+    assert "position_error_max_m" in text and "wrote" in text
+
+
+def test_force_steps_smoke_run_makes_contact(tmp_path):
+    out = tmp_path / "force"
+    code = main(
+        [
+            "run",
+            "force_steps_fixed_base",
+            "--duration",
+            "0.6",
+            "--out",
+            str(out),
+            "--no-replay",
+        ]
+    )
+    assert code == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["first_contact_s"] < 0.3
+    assert metrics["contact_lost"] is False
+    assert (out / "force.png").is_file()
+    log = np.load(out / "log.npz")
+    f_true = log["derived_f_true_T"]
+    # 20 N desired: after the first-contact transient the pad presses ~20 N
+    assert f_true[2, -100:].mean() == pytest.approx(20.0, abs=1.0)
+
+
+@pytest.mark.parametrize(
+    "extra, words",
+    [
+        (
+            ["--scenario_text", "controller: {force_kpp: 1}"],
+            "unknown key 'controller.force_kpp'",
+        ),
+        (["--scenario_text", "controller: {force_kp: -1}"], "force_kp must be ≥ 0"),
+        (
+            ["--scenario_text", "controller: {operational_frame: nowhere}"],
+            "unknown frame 'nowhere'",
+        ),
+    ],
+)
+def test_bad_scenario_exits_with_one_line_and_writes_nothing(tmp_path, extra, words):
+    out = tmp_path / "never"
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "opspace.apps",
+            "run",
+            "free_motion",
+            "--out",
+            str(out),
+            *extra,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert result.returncode == 2
+    errors = [line for line in result.stderr.splitlines() if "error" in line]
+    assert len(errors) == 1 and words in errors[0], result.stderr
+    assert not out.exists()
+
+
+def test_list_names_the_scenarios(capsys):
+    assert main(["list"]) == 0
+    text = capsys.readouterr().out
+    assert "free_motion" in text and "force_steps_fixed_base" in text

@@ -1,0 +1,129 @@
+"""ForceTorqueSensor: a known force on the pad reads back in the sensor frame."""
+
+import numpy as np
+import pytest
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
+from pydrake.systems.framework import DiagramBuilder
+
+from opspace.analysis import task_space as ts
+from opspace.diagrams.robots import add_robot, get_robot
+from opspace.systems.force_torque_sensor import (
+    ForceTorqueSensor,
+    ForceTorqueSensorConfig,
+)
+
+
+def _static_setup(config, F_env_T, q=None):
+    """The PUMA held still by τ = g - Jᵀ F while F acts on the pad at `tool`.
+
+    Returns the diagram, its context, the sensor and (R_ST, p_ST_S)."""
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(MultibodyPlant(0.0))  # continuous: reactions
+    add_robot(plant, "puma560")
+    plant.Finalize()
+    sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
+    builder.Connect(
+        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
+    )
+    builder.Connect(
+        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
+    )
+    builder.ExportInput(plant.get_actuation_input_port(), "actuation")
+    builder.ExportInput(plant.get_applied_spatial_force_input_port(), "external")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    pc = plant.GetMyMutableContextFromRoot(context)
+    q = get_robot("puma560").pose(plant, "press") if q is None else q
+    plant.SetPositions(pc, q)
+    tool = plant.GetFrameByName("tool")
+    S = plant.GetFrameByName("ft_sensor")
+    X_WT = tool.CalcPoseInWorld(pc)
+    # The environment's wrench on the pad at the tool point, given in T.
+    F_W = ts.rotation_to_6d(X_WT.rotation()) @ np.asarray(F_env_T, dtype=float)
+    body = plant.GetBodyByName("ft_sensor")
+    applied = ExternallyAppliedSpatialForce()
+    applied.body_index = body.index()
+    applied.p_BoBq_B = tool.CalcPose(pc, body.body_frame()).translation()
+    applied.F_Bq_W = SpatialForce(F_W[3:], F_W[:3])
+    diagram.GetInputPort("external").FixValue(context, [applied])
+    J = ts.jacobian(plant, pc, tool)
+    tau = ts.gravity_vector(plant, pc) - J.T @ F_W
+    diagram.GetInputPort("actuation").FixValue(context, tau)
+    # Held still: no acceleration.
+    derivatives = plant.AllocateTimeDerivatives()
+    plant.CalcTimeDerivatives(pc, derivatives)
+    np.testing.assert_allclose(derivatives.get_vector().value()[6:], 0.0, atol=1e-9)
+    X_ST = tool.CalcPose(pc, S)
+    return diagram, context, sensor, X_ST
+
+
+def _expected_F_S(F_env_T, X_ST):
+    """F_env at S's origin in S, from F_env at T in T."""
+    R = X_ST.rotation().matrix()
+    f_S = R @ F_env_T[:3]
+    m_S = R @ F_env_T[3:] + np.cross(X_ST.translation(), f_S)
+    return np.concatenate([f_S, m_S])
+
+
+@pytest.mark.parametrize(
+    "F_env_T", [[0, 0, -20, 0, 0, 0], [3, -4, -15, 0.2, -0.1, 0.05]]
+)
+def test_known_force_on_the_pad_reads_back_in_the_sensor_frame(F_env_T):
+    F_env_T = np.asarray(F_env_T, dtype=float)
+    config = ForceTorqueSensorConfig(cutoff_frequency=0.0)
+    diagram, context, sensor, X_ST = _static_setup(config, F_env_T)
+    sensor_context = sensor.GetMyContextFromRoot(context)
+    expected = _expected_F_S(F_env_T, X_ST)
+    np.testing.assert_allclose(
+        sensor.contact_wrench(sensor_context), expected, atol=1e-9
+    )
+    values = sensor.EvalUniquePeriodicDiscreteUpdate(sensor_context)
+    np.testing.assert_allclose(values.get_vector(0).value(), expected, atol=1e-9)
+
+
+def test_weight_compensation_removes_exactly_the_tool_weight():
+    config = ForceTorqueSensorConfig(cutoff_frequency=0.0, compensate_tool_weight=False)
+    diagram, context, sensor, X_ST = _static_setup(config, np.zeros(6))
+    reading = sensor.contact_wrench(sensor.GetMyContextFromRoot(context))
+    # With the tool z pointing down (pose "press"), the tool's 0.9 kg weighs
+    # 0.9 g along +z_S; the uncompensated reading is that weight.
+    np.testing.assert_allclose(reading[:3], [0, 0, 0.9 * 9.81], atol=1e-9)
+
+
+def test_filter_step_response_is_first_order():
+    config = ForceTorqueSensorConfig(cutoff_frequency=50.0, period=0.001)
+    F = np.array([0, 0, -10.0, 0, 0, 0])
+    diagram, context, sensor, X_ST = _static_setup(config, F)
+    sensor_context = sensor.GetMyMutableContextFromRoot(context)
+    final = _expected_F_S(F, X_ST)
+    alpha = 1 - np.exp(-2 * np.pi * 50.0 * 0.001)
+    assert config.alpha == pytest.approx(alpha)
+    # The default context starts the filter at zero: a unit step at k = 0.
+    for k in range(1, 41):
+        values = sensor.EvalUniquePeriodicDiscreteUpdate(sensor_context)
+        sensor_context.SetDiscreteState(values)
+        y = sensor.GetOutputPort("wrench_measured").Eval(sensor_context)
+        np.testing.assert_allclose(y, (1 - (1 - alpha) ** k) * final, atol=1e-9)
+    # after k = 1/(2π fc T) ≈ 3.2 samples the response passes 1 - 1/e
+    assert y[2] == pytest.approx(final[2], rel=1e-3)
+
+
+def test_bias_and_noise_enter_before_the_filter():
+    config = ForceTorqueSensorConfig(
+        cutoff_frequency=0.0, bias=[1, 0, 0, 0, 0, 0], noise_std=[0, 0, 0.5, 0, 0, 0.1]
+    )
+    diagram, context, sensor, X_ST = _static_setup(config, np.zeros(6))
+    sensor_context = sensor.GetMyMutableContextFromRoot(context)
+    sensor.GetInputPort("noise").FixValue(sensor_context, [0, 0, 2.0, 0, 0, -1.0])
+    values = sensor.EvalUniquePeriodicDiscreteUpdate(sensor_context)
+    np.testing.assert_allclose(
+        values.get_vector(0).value(), [1, 0, 1.0, 0, 0, -0.1], atol=1e-9
+    )
+
+
+def test_bad_configuration_names_the_field():
+    with pytest.raises(ValueError, match="sensor.cutoff_frequency"):
+        ForceTorqueSensorConfig(cutoff_frequency=-1).validate()
+    with pytest.raises(ValueError, match="sensor.noise_std"):
+        ForceTorqueSensorConfig(noise_std=[-1, 0, 0, 0, 0, 0]).validate()

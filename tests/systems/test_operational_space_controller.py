@@ -1,0 +1,242 @@
+"""OperationalSpaceController (thesis ch. 2): its outputs at known states."""
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink
+
+from opspace.analysis import task_space as ts
+from opspace.analysis.osf import TaskReduction
+from opspace.analysis.trajectories import Hold
+from opspace.diagrams.robots import get_robot, make_robot_plant
+from opspace.systems.operational_space_controller import (
+    DIAGNOSTICS_NAMES,
+    OperationalSpaceController,
+    OperationalSpaceControllerConfig,
+)
+from opspace.systems.task_trajectory import TaskTrajectory
+
+DEG = np.pi / 180
+
+
+def _fix_inputs(dut, context, x, X_d, V_d=None, A_d=None, F_d=None, F_meas=None):
+    dut.GetInputPort("estimated_state").FixValue(context, x)
+    dut.GetInputPort("X_WT_desired").FixValue(context, X_d)
+    dut.GetInputPort("V_WT_desired").FixValue(
+        context, np.zeros(6) if V_d is None else V_d
+    )
+    dut.GetInputPort("A_WT_desired").FixValue(
+        context, np.zeros(6) if A_d is None else A_d
+    )
+    dut.GetInputPort("F_desired").FixValue(context, np.zeros(6) if F_d is None else F_d)
+    dut.GetInputPort("wrench_measured").FixValue(
+        context, np.zeros(6) if F_meas is None else F_meas
+    )
+
+
+def _step(dut, context):
+    """One control tick; returns (τ, δq, diagnostics) as arrays."""
+    values = dut.EvalUniquePeriodicDiscreteUpdate(context)
+    context.SetDiscreteState(values)
+    return (
+        dut.GetOutputPort("generalized_force").Eval(context),
+        dut.GetOutputPort("velocity_command").Eval(context),
+        dut.GetOutputPort("diagnostics").Eval(context),
+    )
+
+
+def _tool_pose(plant, q):
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    return plant.GetFrameByName("tool").CalcPoseInWorld(context)
+
+
+def test_zero_error_and_velocity_gives_gravity_compensation():
+    plant = make_robot_plant("puma560")
+    dut = OperationalSpaceController(plant)
+    context = dut.CreateDefaultContext()
+    q = np.array([0.3, -0.6, 2.0, 0.2, 0.7, -0.4])
+    _fix_inputs(dut, context, np.concatenate([q, np.zeros(6)]), _tool_pose(plant, q))
+    tau, dq, diag = _step(dut, context)
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, q)
+    g = ts.gravity_vector(plant, plant_context)
+    assert np.linalg.norm(g) > 10.0
+    np.testing.assert_allclose(tau, g, atol=1e-9)
+    np.testing.assert_allclose(dq, 0.0, atol=1e-12)
+    np.testing.assert_allclose(diag[:12], 0.0, atol=1e-12)
+    assert diag[DIAGNOSTICS_NAMES.index("saturated")] == 0.0
+
+
+def test_null_space_torque_does_not_change_the_operational_acceleration():
+    """J A⁻¹ Nᵀ τ0 = 0 (2.41) on the redundant 9-joint model."""
+    plant = make_robot_plant("puma560_xr4000")
+    config = OperationalSpaceControllerConfig(apply_effort_limits=False)
+    dut = OperationalSpaceController(plant, config)
+    rng = np.random.default_rng(31)
+    q = get_robot("puma560_xr4000").pose(plant, "home") + rng.normal(scale=0.1, size=9)
+    v = rng.normal(scale=0.2, size=9)
+    X_d = RigidTransform(RotationMatrix.MakeZRotation(0.1), [0.9, 0.2, 1.3])
+    taus = []
+    for tau0 in (np.zeros(9), rng.normal(scale=20.0, size=9)):
+        context = dut.CreateDefaultContext()
+        _fix_inputs(dut, context, np.concatenate([q, v]), X_d)
+        dut.GetInputPort("tau0").FixValue(context, tau0)
+        taus.append(_step(dut, context)[0])
+    delta = taus[1] - taus[0]
+    assert np.linalg.norm(delta) > 1.0
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(plant_context, np.concatenate([q, v]))
+    J = ts.jacobian(plant, plant_context, plant.GetFrameByName("tool"))
+    A = ts.mass_matrix(plant, plant_context)
+    np.testing.assert_allclose(J @ np.linalg.solve(A, delta), 0.0, atol=1e-9)
+
+
+def test_closed_loop_has_the_configured_natural_frequency():
+    """A short simulation on the true model: fit ë = -ω² e - 2ζω ė to the error."""
+    from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+
+    from opspace.diagrams.robots import add_robot
+
+    config = OperationalSpaceControllerConfig(natural_frequency=30.0, damping_ratio=0.6)
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.0005), builder)
+    add_robot(plant, "puma560")
+    plant.Finalize()
+    dut = builder.AddSystem(
+        OperationalSpaceController(make_robot_plant("puma560"), config)
+    )
+    q0 = get_robot("puma560").pose(plant, "home")
+    X0 = _tool_pose(plant, q0)
+    # Desired: 3 mm and 0.01 rad away from the start, held still.
+    X_d = RigidTransform(
+        RotationMatrix.MakeXRotation(0.01) @ X0.rotation(),
+        X0.translation() + [0.003, -0.002, 0.001],
+    )
+    reference = builder.AddSystem(TaskTrajectory(Hold(X_d)))
+    zeros = builder.AddSystem(ConstantVectorSource(np.zeros(6)))
+    builder.Connect(plant.get_state_output_port(), dut.GetInputPort("estimated_state"))
+    for name in ("X_WT_desired", "V_WT_desired", "A_WT_desired"):
+        builder.Connect(reference.GetOutputPort(name), dut.GetInputPort(name))
+    builder.Connect(zeros.get_output_port(), dut.GetInputPort("F_desired"))
+    builder.Connect(zeros.get_output_port(), dut.GetInputPort("wrench_measured"))
+    builder.Connect(
+        dut.GetOutputPort("generalized_force"), plant.get_actuation_input_port()
+    )
+    logger = builder.AddSystem(VectorLogSink(16, 0.001))
+    builder.Connect(dut.GetOutputPort("diagnostics"), logger.get_input_port())
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    plant.SetPositions(
+        plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()), q0
+    )
+    simulator.AdvanceTo(0.4)
+    log = logger.FindLog(simulator.get_context())
+    dt = 0.001
+    for axis in (0, 1, 2, 3):
+        e = log.data()[axis, 5:]
+        e_dot = np.gradient(e, dt)
+        e_ddot = np.gradient(e_dot, dt)
+        k = slice(5, -5)
+        coefficients, *_ = np.linalg.lstsq(
+            np.column_stack([e[k], e_dot[k]]), e_ddot[k], rcond=None
+        )
+        omega = np.sqrt(-coefficients[0])
+        zeta = -coefficients[1] / (2 * omega)
+        assert omega == pytest.approx(30.0, rel=0.03), axis
+        assert zeta == pytest.approx(0.6, abs=0.04), axis
+        assert abs(e[0]) > 5e-4 and abs(e[-1]) < 1e-5 * 5  # it moved and settled
+
+
+def test_force_axes_use_the_force_law_and_motion_axes_do_not():
+    plant = make_robot_plant("puma560")
+    config = OperationalSpaceControllerConfig(
+        motion_axes=[1, 1, 0, 1, 1, 1],
+        force_kp=0.1,
+        force_ki=0.0,
+        force_kv=0.0,
+        force_feedforward="none",
+    )
+    dut = OperationalSpaceController(plant, config)
+    q = get_robot("puma560").pose(plant, "press")
+    X = _tool_pose(plant, q)
+    x = np.concatenate([q, np.zeros(6)])
+    # The tool's own z axis points down; 20 N desired, 12 N measured: 8 N short.
+    # The sensor reads the environment pushing back on the tool: -12 N on z_S.
+    context = dut.CreateDefaultContext()
+    _fix_inputs(
+        dut, context, x, X, F_d=[0, 0, 20, 0, 0, 0], F_meas=[0, 0, -12, 0, 0, 0]
+    )
+    tau, _, diag = _step(dut, context)
+    np.testing.assert_allclose(diag[6:12], [0, 0, 8, 0, 0, 0], atol=1e-9)
+    # τ - g = Jᵀ Λ Ω̄ f*: a push of Λ (0.1 · 8) along the tool's z
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, q)
+    d = ts.task_space_dynamics(plant, plant_context, plant.GetFrameByName("tool"))
+    z_W = X.rotation().col(2)
+    f_star = np.concatenate([0.1 * 8 * z_W, np.zeros(3)])
+    np.testing.assert_allclose(tau - d.g, d.J.T @ (d.Lambda @ f_star), atol=1e-8)
+    # A position error along the force axis is ignored; along x it is not.
+    for offset, moves in (([0, 0, 0.01], False), ([0.01, 0, 0], True)):
+        X_off = RigidTransform(X.rotation(), X.translation() + X.rotation() @ offset)
+        context = dut.CreateDefaultContext()
+        _fix_inputs(dut, context, x, X_off)
+        tau_off = _step(dut, context)[0]
+        assert (np.linalg.norm(tau_off - d.g) > 1e-3) == moves
+
+
+def test_effort_limits_clip_and_report_saturation():
+    plant = make_robot_plant("puma560")
+    dut = OperationalSpaceController(plant)
+    q = get_robot("puma560").pose(plant, "home")
+    X = _tool_pose(plant, q)
+    far = RigidTransform(X.rotation(), X.translation() + [0.5, 0.5, 0.0])
+    context = dut.CreateDefaultContext()
+    _fix_inputs(dut, context, np.concatenate([q, np.zeros(6)]), far)
+    tau, _, diag = _step(dut, context)
+    limits = np.array([97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
+    assert np.all(np.abs(tau) <= limits + 1e-12)
+    assert np.any(np.isclose(np.abs(tau), limits))
+    assert diag[DIAGNOSTICS_NAMES.index("saturated")] == 1.0
+
+
+def test_task_reduction_port_removes_the_degenerate_row_at_the_wrist_singularity():
+    plant = make_robot_plant("puma560")
+    dut = OperationalSpaceController(plant)
+    q = get_robot("puma560").pose(plant, "qA")  # q5 = 0
+    X = _tool_pose(plant, q)
+    x = np.concatenate([q, np.zeros(6)])
+    context = dut.CreateDefaultContext()
+    _fix_inputs(dut, context, x, X)
+    diag = _step(dut, context)[2]
+    assert diag[DIAGNOSTICS_NAMES.index("singular")] == 1.0  # Λ had to be pinv'ed
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, q)
+    R_W4 = plant.GetFrameByName("link4").CalcPoseInWorld(plant_context).rotation()
+    reduction = TaskReduction(
+        R_SW=ts.rotation_to_6d(R_W4.inverse()), keep=[1, 1, 1, 0, 1, 1]
+    )
+    context = dut.CreateDefaultContext()
+    _fix_inputs(dut, context, x, X)
+    dut.GetInputPort("task_reduction").FixValue(context, reduction)
+    tau, _, diag = _step(dut, context)
+    assert diag[DIAGNOSTICS_NAMES.index("singular")] == 0.0
+    assert diag[DIAGNOSTICS_NAMES.index("sigma_min_J")] > 0.1
+    np.testing.assert_allclose(tau, ts.gravity_vector(plant, plant_context), atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "field, value, words",
+    [
+        ("force_kp", -1.0, "controller.force_kp must be ≥ 0"),
+        ("natural_frequency", -45.0, "controller.natural_frequency"),
+        ("motion_axes", [1, 1, 2, 1, 1, 1], "controller.motion_axes"),
+        ("operational_frame", "tool_tip", "frame 'tool_tip'"),
+    ],
+)
+def test_bad_configuration_names_the_field(field, value, words):
+    config = OperationalSpaceControllerConfig(**{field: value})
+    with pytest.raises(ValueError, match=words):
+        OperationalSpaceController(make_robot_plant("puma560"), config)
