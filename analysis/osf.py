@@ -29,9 +29,7 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from opspace.analysis.task_space import (
-    dynamically_consistent_inverse,
-    null_space_projector,
-    operational_space_inertia,
+    inertia_and_spectrum,
     rotation_to_6d,
     skew,
 )
@@ -62,8 +60,8 @@ def selection_matrices(R_WT, motion_axes) -> tuple[np.ndarray, np.ndarray]:
     if not np.all((sigma == 0.0) | (sigma == 1.0)):
         raise ValueError(f"motion_axes must be 0/1 flags, got {list(sigma)}")
     R6 = rotation_to_6d(R_WT)
-    Omega = R6 @ np.diag(sigma) @ R6.T
-    return Omega, R6 @ np.diag(1.0 - sigma) @ R6.T
+    Omega = (R6 * sigma) @ R6.T
+    return Omega, np.eye(6) - Omega
 
 
 def wrench_at_point(F_S_S, R_WS, p_SP_W) -> np.ndarray:
@@ -134,6 +132,7 @@ class OsfResult:
         f: the task force, in the (reduced) task coordinates.
         J: the effective m×(n+k) task Jacobian the law ran on.
         Lambda, Jbar, N: its Λ, J̄, N.
+        spectrum: eigenvalues of J A⁻¹ Jᵀ = Λ⁻¹, ascending.
     """
 
     tau: np.ndarray
@@ -145,6 +144,7 @@ class OsfResult:
     Lambda: np.ndarray
     Jbar: np.ndarray
     N: np.ndarray
+    spectrum: np.ndarray
 
 
 def compute_osf(
@@ -200,11 +200,12 @@ def compute_osf(
         g_task = np.concatenate([g, np.zeros(k)])
         tau0_task = np.concatenate([tau0, np.asarray(virtual.tau0_v, dtype=float)])
         dq0_task = np.concatenate([dq0, np.asarray(virtual.dq0_v, dtype=float)])
-    Lambda = operational_space_inertia(
-        J_task, A_task, rcond=rcond, on_singular=on_singular
+    A_inv_JT = np.linalg.solve(A_task, J_task.T)
+    Lambda, spectrum = inertia_and_spectrum(
+        J_task, A_inv_JT, rcond=rcond, on_singular=on_singular
     )
-    Jbar = dynamically_consistent_inverse(J_task, A_task, Lambda)
-    N = null_space_projector(J_task, Jbar)
+    Jbar = A_inv_JT @ Lambda  # (2.44)
+    N = np.eye(J_task.shape[1]) - Jbar @ J_task  # (2.1)
     mu = Jbar.T @ b_task - Lambda @ Jdot_v_task  # (2.5)
     p = Jbar.T @ g_task  # (2.5)
     f = Lambda @ f_star_task + mu + p + f_ff_task  # (2.11-2.13)
@@ -220,4 +221,5 @@ def compute_osf(
         Lambda=Lambda,
         Jbar=Jbar,
         N=N,
+        spectrum=spectrum,
     )

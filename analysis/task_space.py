@@ -35,6 +35,7 @@ __all__ = [
     "drake_to_thesis",
     "dynamically_consistent_inverse",
     "gravity_vector",
+    "inertia_and_spectrum",
     "jacobian",
     "jacobian_dot_times_v",
     "mass_matrix",
@@ -231,16 +232,27 @@ def operational_space_inertia(
     Raises:
         SingularTaskError: J has lost rank and ``on_singular == "raise"``.
     """
+    J, A = _check_J_A(J, A)
+    Lambda, _ = inertia_and_spectrum(
+        J, np.linalg.solve(A, J.T), rcond=rcond, on_singular=on_singular
+    )
+    return Lambda
+
+
+def inertia_and_spectrum(
+    J: np.ndarray, A_inv_JT: np.ndarray, *, rcond: float = 1e-12, on_singular="raise"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Λ (eq. 2.45) from J and a precomputed A⁻¹ Jᵀ, and the eigenvalues of
+    J A⁻¹ Jᵀ (ascending); see :func:`operational_space_inertia`."""
     if on_singular not in ("raise", "pinv"):
         raise ValueError(f"on_singular must be 'raise' or 'pinv', not {on_singular!r}")
-    J, A = _check_J_A(J, A)
-    Lambda_inv = J @ np.linalg.solve(A, J.T)
+    Lambda_inv = J @ A_inv_JT
     Lambda_inv = 0.5 * (Lambda_inv + Lambda_inv.T)
     eigenvalues, eigenvectors = np.linalg.eigh(Lambda_inv)
     threshold = rcond * max(eigenvalues[-1], 0.0)
     keep = eigenvalues > threshold
-    if np.all(keep) and eigenvalues[-1] > 0.0:
-        return (eigenvectors / eigenvalues) @ eigenvectors.T
+    if keep.all() and eigenvalues[-1] > 0.0:
+        return (eigenvectors / eigenvalues) @ eigenvectors.T, eigenvalues
     rank = int(np.count_nonzero(keep))
     if on_singular == "raise":
         raise SingularTaskError(
@@ -254,7 +266,7 @@ def operational_space_inertia(
             eigenvalues=eigenvalues,
         )
     V = eigenvectors[:, keep]
-    return (V / eigenvalues[keep]) @ V.T
+    return (V / eigenvalues[keep]) @ V.T, eigenvalues
 
 
 def dynamically_consistent_inverse(
@@ -309,11 +321,9 @@ def orientation_error(R_WE, R_WE_desired) -> np.ndarray:
     """
     R = _as_matrix(R_WE)
     Rd = _as_matrix(R_WE_desired)
-    return -0.5 * (
-        np.cross(R[:, 0], Rd[:, 0])
-        + np.cross(R[:, 1], Rd[:, 1])
-        + np.cross(R[:, 2], Rd[:, 2])
-    )
+    # Σ a_i × b_i = vee(Σ b_i a_iᵀ - a_i b_iᵀ) = vee(Rd Rᵀ - R Rdᵀ)
+    M = Rd @ R.T
+    return -0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
 
 
 def _as_matrix(R) -> np.ndarray:

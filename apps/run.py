@@ -230,6 +230,11 @@ def run(
     """Builds, simulates and reports one (validated) scenario."""
     if record and meshcat is None:
         meshcat = Meshcat()
+    if meshcat is not None:
+        from opspace.apps.view import configure_scene
+        from opspace.diagrams.robots import get_robot
+
+        configure_scene(meshcat, get_robot(scenario.robot))
     station = build_station(scenario, meshcat=meshcat if record else None)
     bar = ProgressBar(scenario.duration) if progress else None
     wall, partial = simulate(station, scenario.duration, bar)

@@ -39,6 +39,13 @@ class ViewResult:
     html: Path | None
 
 
+def configure_scene(meshcat: Meshcat, spec) -> None:
+    """Puts Meshcat's grid on the robot's floor and its camera on the robot."""
+    meshcat.SetTransform("/Grid", RigidTransform([0.0, 0.0, spec.floor_z]))
+    eye, target = spec.camera
+    meshcat.SetCameraPose(np.array(eye, dtype=float), np.array(target, dtype=float))
+
+
 def resolve_pose(spec, plant, pose: str | None, q_values) -> np.ndarray:
     """q from ``--pose NAME`` or ``--q ...`` (degrees / metres), not both."""
     if pose is not None and q_values is not None:
@@ -93,9 +100,7 @@ def view(
         builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration)
     )
     diagram = builder.Build()
-    meshcat.SetTransform("/Grid", RigidTransform([0.0, 0.0, spec.floor_z]))
-    eye, target = spec.camera
-    meshcat.SetCameraPose(np.array(eye, dtype=float), np.array(target, dtype=float))
+    configure_scene(meshcat, spec)
     context = diagram.CreateDefaultContext()
     plant_context = plant.GetMyMutableContextFromRoot(context)
     plant.SetPositions(plant_context, q)

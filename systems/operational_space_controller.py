@@ -413,12 +413,11 @@ class OperationalSpaceController(LeafSystem):
             discrete_state.get_mutable_vector(self._tau_v_index).SetFromVector(
                 result.tau_virtual
             )
-        sigma_J = np.linalg.svd(result.J, compute_uv=False)
-        eig = np.linalg.eigvalsh(0.5 * (result.Lambda + result.Lambda.T))
-        cond = eig[-1] / eig[0] if eig[0] > 0 else np.inf
-        diagnostics = np.concatenate(
-            [e, e_f_T, [sigma_J[-1], cond, saturated, singular]]
-        )
+        JJT = result.J @ result.J.T
+        sigma_min = np.sqrt(max(np.linalg.eigvalsh(JJT)[0], 0.0))
+        spectrum = result.spectrum  # eigenvalues of Λ⁻¹
+        cond = spectrum[-1] / spectrum[0] if spectrum[0] > 0 else np.inf
+        diagnostics = np.concatenate([e, e_f_T, [sigma_min, cond, saturated, singular]])
         discrete_state.get_mutable_vector(self._diag_index).SetFromVector(diagnostics)
 
 

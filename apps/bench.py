@@ -1,0 +1,172 @@
+"""``opspace bench``: controller cost per tick and simulation speed.
+
+Measured in one run, on this machine, so that the ratios compare like with
+like:
+
+* the cost of one ``OperationalSpaceController`` update (the whole tick: model
+  update, Λ, J̄, N, μ, p, the law and the velocity dual) for the 6-joint PUMA
+  and the 9-joint PUMA on the XR4000, at random states;
+* in the same run, the cost of Drake's C++ ``InverseDynamicsController`` (a
+  joint-space computed-torque law: M(q) (kp e + kd ė) + C q̇ - τ_g) on the
+  same plants, evaluated from Python the same way, and the ratio;
+* the real-time factor of the shipped scenarios (short runs, no replay).
+
+Medians and 99th percentiles over many samples; these machines are shared,
+so read the ratios rather than the absolute numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.systems.controllers import InverseDynamicsController
+
+from opspace.diagrams.robots import get_robot, make_robot_plant
+from opspace.systems.operational_space_controller import (
+    OperationalSpaceController,
+    OperationalSpaceControllerConfig,
+)
+
+
+def _stats(samples_ns) -> dict:
+    us = np.asarray(samples_ns, dtype=float) / 1e3
+    return {"median_us": float(np.median(us)), "p99_us": float(np.percentile(us, 99))}
+
+
+def _random_states(plant, robot: str, count: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    q0 = get_robot(robot).pose(plant, "home")
+    n = plant.num_positions()
+    q = q0 + rng.normal(scale=0.2, size=(count, n))
+    v = rng.normal(scale=0.3, size=(count, plant.num_velocities()))
+    return np.hstack([q, v])
+
+
+def bench_osf(robot: str, count: int) -> dict:
+    plant = make_robot_plant(robot)
+    config = OperationalSpaceControllerConfig(motion_axes=[1, 1, 0, 1, 1, 1])
+    dut = OperationalSpaceController(plant, config)
+    context = dut.CreateDefaultContext()
+    X_d = RigidTransform([0.8, 0.15, 0.2])
+    dut.GetInputPort("X_WT_desired").FixValue(context, X_d)
+    for name in ("V_WT_desired", "A_WT_desired"):
+        dut.GetInputPort(name).FixValue(context, np.zeros(6))
+    dut.GetInputPort("F_desired").FixValue(context, [0, 0, 10.0, 0, 0, 0])
+    dut.GetInputPort("wrench_measured").FixValue(context, [0, 0, -9.0, 0, 0, 0])
+    state_port = dut.GetInputPort("estimated_state")
+    samples = []
+    for k, x in enumerate(_random_states(plant, robot, count + 50, seed=1)):
+        state_port.FixValue(context, x)
+        start = time.perf_counter_ns()
+        dut.EvalUniquePeriodicDiscreteUpdate(context)
+        elapsed = time.perf_counter_ns() - start
+        if k >= 50:  # warm-up
+            samples.append(elapsed)
+    return _stats(samples)
+
+
+def bench_inverse_dynamics(robot: str, count: int) -> dict:
+    plant = make_robot_plant(robot)
+    n = plant.num_velocities()
+    dut = InverseDynamicsController(
+        plant, kp=np.full(n, 100.0), ki=np.zeros(n), kd=np.full(n, 20.0),
+        has_reference_acceleration=False,
+    )  # fmt: skip
+    context = dut.CreateDefaultContext()
+    dut.get_input_port_desired_state().FixValue(context, np.zeros(2 * n))
+    state_port = dut.get_input_port_estimated_state()
+    output = dut.get_output_port_control()
+    samples = []
+    for k, x in enumerate(_random_states(plant, robot, count + 50, seed=1)):
+        state_port.FixValue(context, x)
+        start = time.perf_counter_ns()
+        output.Eval(context)
+        elapsed = time.perf_counter_ns() - start
+        if k >= 50:
+            samples.append(elapsed)
+    return _stats(samples)
+
+
+def bench_scenarios(durations: dict) -> dict:
+    from opspace.apps.run import run
+    from opspace.diagrams.scenario import apply_overrides, load_scenario
+
+    out = {}
+    for name, duration in durations.items():
+        scenario = apply_overrides(
+            load_scenario(name), f"duration: {duration}", "bench"
+        )
+        result = run(scenario, name, None, record=False, progress=False, plots_on=False)
+        out[name] = {
+            "simulated_s": duration,
+            "real_time_factor": result.metrics["real_time_factor"],
+        }
+    return out
+
+
+def bench(count: int = 2000, scenarios: bool = True) -> dict:
+    report: dict = {"controller_update": {}}
+    for robot, joints in (("puma560", 6), ("puma560_xr4000", 9)):
+        osf = bench_osf(robot, count)
+        idc = bench_inverse_dynamics(robot, count)
+        report["controller_update"][f"{joints}_joints"] = {
+            "robot": robot,
+            "osf": osf,
+            "drake_inverse_dynamics_controller": idc,
+            "ratio_median": osf["median_us"] / idc["median_us"],
+        }
+    report["target"] = "OSF update <= 100 us median for 9 joints"
+    if scenarios:
+        report["scenarios"] = bench_scenarios(
+            {"free_motion": 2.0, "force_steps_fixed_base": 1.0}
+        )
+    return report
+
+
+def format_report(report: dict) -> str:
+    lines = ["controller update (one tick), µs        median      p99"]
+    for key, entry in report["controller_update"].items():
+        osf, idc = entry["osf"], entry["drake_inverse_dynamics_controller"]
+        lines.append(
+            f"  OSF, {key:<10} ({entry['robot']:<14}) "
+            f"{osf['median_us']:8.1f} {osf['p99_us']:8.1f}"
+        )
+        lines.append(
+            f"  Drake IDC, {key:<10}                  "
+            f"{idc['median_us']:8.1f} {idc['p99_us']:8.1f}   "
+            f"ratio OSF/IDC {entry['ratio_median']:.1f}"
+        )
+    lines.append(f"  target: {report['target']}")
+    if "scenarios" in report:
+        lines.append("simulation speed (no replay)")
+        for name, entry in report["scenarios"].items():
+            lines.append(
+                f"  {name:<26} {entry['simulated_s']:.1f} s simulated, "
+                f"real-time factor {entry['real_time_factor']:.2f}"
+            )
+    return "\n".join(lines)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="print JSON instead")
+    parser.add_argument(
+        "--samples",
+        type=int,
+        default=2000,
+        help="timed ticks per controller (default 2000)",
+    )
+    parser.add_argument(
+        "--no-scenarios", action="store_true", help="skip the simulation-speed runs"
+    )
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.samples < 10:
+        raise ValueError(f"--samples must be ≥ 10, got {args.samples}")
+    report = bench(args.samples, scenarios=not args.no_scenarios)
+    print(json.dumps(report, indent=2) if args.json else format_report(report))
+    return 0
