@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat
 from pydrake.systems.analysis import Simulator
 
@@ -78,10 +79,15 @@ class ProgressBar:
             self.stream.flush()
 
 
-def simulate(station: Station, duration: float, progress=None) -> tuple[float, bool]:
-    """Runs the station's diagram to ``duration``; (wall seconds, partial)."""
+def simulate(
+    station: Station, duration: float, progress=None, seed: int = 0
+) -> tuple[float, bool]:
+    """Runs the station's diagram to ``duration``; (wall seconds, partial).
+
+    ``seed`` seeds every random source of the diagram (the sensor noise)."""
     simulator = Simulator(station.diagram)
     context = simulator.get_mutable_context()
+    station.diagram.SetRandomContext(context, RandomGenerator(seed))
     station.plant.SetPositions(
         station.plant.GetMyMutableContextFromRoot(context), station.q0
     )
@@ -237,7 +243,7 @@ def run(
         configure_scene(meshcat, get_robot(scenario.robot))
     station = build_station(scenario, meshcat=meshcat if record else None)
     bar = ProgressBar(scenario.duration) if progress else None
-    wall, partial = simulate(station, scenario.duration, bar)
+    wall, partial = simulate(station, scenario.duration, bar, seed=scenario.seed)
     logs = collect_logs(station)
     metrics, series = compute_metrics(scenario, station, logs, wall, partial)
     if out_dir is not None:

@@ -102,3 +102,16 @@ def test_list_names_the_scenarios(capsys):
     assert main(["list"]) == 0
     text = capsys.readouterr().out
     assert "free_motion" in text and "force_steps_fixed_base" in text
+
+
+def test_seed_makes_the_noise_repeatable(tmp_path):
+    def measured(seed):
+        out = tmp_path / f"seed{seed}"
+        args = ["run", "force_steps_fixed_base", "--duration", "0.2", "--no-replay",
+                "--out", str(out), "--seed", str(seed)]  # fmt: skip
+        assert main(args) == 0
+        return np.load(out / "log.npz")["wrench_measured"]
+
+    first, again, other = measured(1), measured(1), measured(2)
+    np.testing.assert_array_equal(first, again)
+    assert np.abs(first - other).max() > 1e-3
