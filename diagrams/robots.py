@@ -41,6 +41,13 @@ class RobotSpec:
             its grid).
         camera: (eye, target) of the viewer's camera in the world [m].
         triad_length: length of the viewer's frame triads [m].
+        dh_parameters: names of the model's kinematic lengths [m], so that the
+            symbolic identification (ch. 4) writes ``d4*c3 - a3*s3`` instead
+            of numbers; a joint offset equal to ±value prints as ±name.
+        position_joints: how many joints (from the base) move the wrist
+            point; the rest form the spherical wrist (0: no wrist).
+        task_rows: the rows of [vx vy vz ωx ωy ωz] the task has (planar: 2).
+        dh_frames: the frames the zero-row search (4.21) expresses J in.
     """
 
     name: str
@@ -57,6 +64,10 @@ class RobotSpec:
         (0.3, 0.0, 0.0),
     )
     triad_length: float = 0.08
+    dh_parameters: dict[str, float] = field(default_factory=dict)
+    position_joints: int = 0
+    task_rows: tuple[int, ...] = (0, 1, 2, 3, 4, 5)
+    dh_frames: tuple[str, ...] = ()
 
     def pose(self, plant: MultibodyPlant, name: str | None = None) -> np.ndarray:
         """The named pose as the plant's q (radians for revolute joints)."""
@@ -110,6 +121,9 @@ _PUMA_POSES = {
     "zero": (0.0,) * 6,
 }
 
+_PUMA_DH = {"a2": 0.4318, "a3": -0.0203, "d2": 0.2435, "d3": -0.0934, "d4": 0.4331}
+_PUMA_DH_FRAMES = tuple(f"link{i}" for i in range(7))
+
 ROBOTS: dict[str, RobotSpec] = {
     spec.name: spec
     for spec in (
@@ -123,6 +137,9 @@ ROBOTS: dict[str, RobotSpec] = {
             poses=_PUMA_POSES,
             floor_z=-0.672,
             camera=((1.5, -1.6, 0.5), (0.3, 0.05, -0.15)),
+            dh_parameters=_PUMA_DH,
+            position_joints=3,
+            dh_frames=_PUMA_DH_FRAMES,
         ),
         RobotSpec(
             name="puma560_xr4000",
@@ -133,6 +150,55 @@ ROBOTS: dict[str, RobotSpec] = {
             frames=("chassis",) + _PUMA_FRAMES,
             poses={name: (0.0, 0.0, 0.0) + q for name, q in _PUMA_POSES.items()},
             camera=((1.9, -2.2, 1.8), (0.35, 0.0, 0.75)),
+            # Table A.2's names for the PUMA's lengths on the mobile system,
+            # and d3 for the height of the arm's frame {0} above the floor.
+            dh_parameters={
+                "a5": 0.4318,
+                "a6": -0.0203,
+                "d5": 0.2435,
+                "d6": -0.0934,
+                "d7": 0.4331,
+                "d3": 1.292,
+            },
+            position_joints=6,
+            dh_frames=("chassis",) + _PUMA_DH_FRAMES,
+        ),
+        RobotSpec(
+            name="pa10",
+            description="Mitsubishi PA-10, 7 DoF (sec. 4.4.3), kinematics",
+            model_file="pa10.urdf",
+            operational_frame="tool",
+            wrist_frame="link6",
+            frames=tuple(f"dh{i}" for i in range(8)),
+            poses={
+                "home": (0.0, 30.0, 0.0, 60.0, 0.0, 45.0, 0.0),
+                "straight_up": (0.0,) * 7,
+            },
+            camera=((1.6, -1.6, 1.2), (0.0, 0.0, 0.6)),
+            dh_parameters={"d1": 0.315, "d3": 0.45, "d5": 0.5, "d7": 0.08},
+            position_joints=4,
+            dh_frames=tuple(f"dh{i}" for i in range(8)),
+        ),
+        RobotSpec(
+            name="puma7",
+            description="7-DoF PUMA-like arm of Fig. 4.3 / App. B.2, kinematics",
+            model_file="puma7.urdf",
+            operational_frame="tool",
+            wrist_frame="link7",
+            frames=tuple(f"link{i}" for i in range(8)),
+            poses={"home": (0.0, -45.0, 30.0, 100.0, 0.0, 45.0, 0.0)},
+            floor_z=-0.672,
+            camera=((1.5, -1.6, 0.5), (0.3, 0.05, -0.15)),
+            dh_parameters={
+                "a2": 0.4318,
+                "a3": 0.20,
+                "a4": -0.0203,
+                "d2": 0.2435,
+                "d4": -0.0934,
+                "d5": 0.4331,
+            },
+            position_joints=4,
+            dh_frames=tuple(f"link{i}" for i in range(8)),
         ),
         RobotSpec(
             name="planar2r",
@@ -146,6 +212,11 @@ ROBOTS: dict[str, RobotSpec] = {
                 "singular": (0.0, 0.0),
                 "singular150": (150.0, 0.0),
             },
+            camera=((3.0, -6.0, 7.0), (2.5, 2.5, 0.0)),
+            triad_length=0.8,
+            dh_parameters={"l1": 5.0, "l2": 3.0},
+            task_rows=(0, 1),
+            dh_frames=("link0", "link1", "link2"),
         ),
         RobotSpec(
             name="planar3r",

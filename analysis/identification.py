@@ -1,0 +1,1011 @@
+"""Singularity identification (thesis ch. 4): factors, families, singular
+directions, types, and the completeness check of §4.7.
+
+The pipeline, for a robot of ``opspace.diagrams.robots``:
+
+1. **Symbolic J at the wrist point** (§2.3, §4.3) from the model
+   (:class:`~opspace.analysis.symbolic_kinematics.SymbolicChain`), split into
+   J11 (position rows, the joints that move the wrist point), J21 and J22
+   (the wrist).
+2. **Factors** s_i(q): of det J11 · det J22 for a 6-DoF arm (eq. 4.2), of the
+   3×3 minors of J11 and of J_ω = [J21 | J22] for redundant ones (the
+   Binet–Cauchy identity, eq. 4.6, §4.4.2), of det J for planar arms.
+3. **Families**: condition sets {s_i = 0} of up to four factors whose
+   generic rank drop of the full J exceeds that of every proper subset,
+   checked numerically on solutions within the joint limits; sub-families
+   (extra factors of the same block, Table 4.2) with their rank drops.
+4. **Singular directions** of each family: the zero-row search of eq. 4.21
+   (J in every DH frame), the left singular vectors of J_v, J_ω and J for
+   σ = 0 (§3.2.2, §4.6.4, §4.6.6), their description in the DH frames, and
+   lines through the wrist point (the elbow's frame {B}, eq. 4.19-4.20).
+5. **Type** (§4.2, Table 5.1): type 1 if a null-space motion of J at the
+   singularity changes some s_i to first order (it can leave), type 2 if
+   every null motion keeps s = 0 (it only shifts the singular direction).
+6. **Completeness check** (§4.7) for redundant arms with a spherical wrist:
+   the dot products of the wrist's singular direction with the axes in J21
+   give candidate factors; every combination with the wrist factor is
+   substituted into the full J, and those that make J singular while J_ω
+   keeps full rank are reported as coupled singularities the J_ω condition
+   misses.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sp
+from scipy.optimize import least_squares
+
+from opspace.analysis import task_space as ts
+from opspace.analysis.symbolic_kinematics import SymbolicChain, drop_unit_factors
+
+AXIS = ("x", "y", "z")
+
+
+@dataclass
+class Condition:
+    """One factor s(q) of the determinant (or of a minor) set to zero."""
+
+    expr: sp.Expr
+    text: str
+    block: str  # "position" | "orientation" | "wrist" | "task"
+    joints: tuple[int, ...]  # 1-based joint numbers it depends on
+    function: object = field(repr=False, default=None)
+    gradient: object = field(repr=False, default=None)
+
+    def key(self) -> str:
+        return str(sp.expand(self.expr))
+
+
+@dataclass
+class Direction:
+    kind: str  # "translation" | "rotation" | "coupled"
+    vector_W: list[float]
+    description: str
+    # Geometric meaning, when found: the axis `axis` (0, 1, 2) of `frame`, or
+    # the line from the origin of `frame` to the wrist point (axis = -1).
+    frame: str | None = None
+    axis: int | None = None
+
+
+@dataclass
+class Family:
+    conditions: list[str]
+    rank_drop: int
+    sample_q_deg: list[float]
+    directions: list[Direction]
+    zero_rows: list[str]
+    singularity_type: str | None = None
+    escape_fraction: float | None = None
+    parent: str | None = None
+    solutions: list[str] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        return " ∧ ".join(f"{c} = 0" for c in self.conditions)
+
+
+@dataclass
+class CompletenessCheck:
+    wrist_factor: str
+    wrist_direction: str
+    candidate_factors: list[str]
+    results: list[dict]
+
+
+@dataclass
+class IdentificationReport:
+    robot: str
+    joints: list[str]
+    factors: list[dict]
+    families: list[Family]
+    subfamilies: list[Family]
+    completeness: CompletenessCheck | None
+    svd_examples: list[dict]
+    notes: list[str]
+    poses: list[dict] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        def fam(f: Family) -> dict:
+            return {
+                "name": f.name,
+                "conditions": f.conditions,
+                "rank_drop": f.rank_drop,
+                "type": f.singularity_type,
+                "escape_fraction": f.escape_fraction,
+                "solutions": f.solutions,
+                "sample_q_deg": [round(v, 4) for v in f.sample_q_deg],
+                "zero_rows": f.zero_rows,
+                "directions": [d.__dict__ for d in f.directions],
+                **({"parent": f.parent} if f.parent else {}),
+            }
+
+        return {
+            "robot": self.robot,
+            "joints": self.joints,
+            "factors": self.factors,
+            "families": [fam(f) for f in self.families],
+            "subfamilies": [fam(f) for f in self.subfamilies],
+            "completeness_check": None
+            if self.completeness is None
+            else {
+                "wrist_factor": self.completeness.wrist_factor,
+                "wrist_direction": self.completeness.wrist_direction,
+                "candidate_factors": self.completeness.candidate_factors,
+                "results": self.completeness.results,
+            },
+            "svd_examples": self.svd_examples,
+            "singular_named_poses": self.poses,
+            "notes": self.notes,
+        }
+
+
+# --------------------------------------------------------------------------
+# The analysis object
+# --------------------------------------------------------------------------
+
+
+class Identifier:
+    """Holds the robot's plant, its symbolic chain and numeric helpers."""
+
+    def __init__(self, robot: str, *, seed: int = 0):
+        from opspace.diagrams.robots import get_robot, make_robot_plant
+
+        self.spec = get_robot(robot)
+        self.plant = make_robot_plant(robot)
+        self.context = self.plant.CreateDefaultContext()
+        self.chain = SymbolicChain(
+            self.plant, self.spec.operational_frame, self.spec.dh_parameters
+        )
+        self.rows = list(self.spec.task_rows)
+        self.rng = np.random.default_rng(seed)
+        lower = self.plant.GetPositionLowerLimits()
+        upper = self.plant.GetPositionUpperLimits()
+        self.lower = np.where(np.isfinite(lower), lower, -np.pi)
+        self.upper = np.where(np.isfinite(upper), upper, np.pi)
+        # prismatic base joints: a finite box for sampling
+        for j in self.chain.joints:
+            if j.kind == "prismatic" and not np.isfinite(lower[j.index]):
+                self.lower[j.index], self.upper[j.index] = -1.0, 1.0
+        tool = self.plant.GetFrameByName(self.spec.operational_frame)
+        wrist = self.plant.GetFrameByName(self.spec.wrist_frame)
+        self.tool = tool
+        self.wrist = wrist
+        # The wrist point is fixed in the last body: its offset in `tool`.
+        self.p_TW = wrist.CalcPose(self.context, tool).translation()
+        self.J_sym = self.chain.jacobian(self.spec.wrist_frame)
+
+    # numeric helpers ---------------------------------------------------
+    def J(self, q: np.ndarray, expressed_in=None) -> np.ndarray:
+        """6×n J of the wrist point (on the last body), [v; ω]."""
+        self.plant.SetPositions(self.context, q)
+        frame = (
+            None if expressed_in is None else self.plant.GetFrameByName(expressed_in)
+        )
+        return ts.jacobian(self.plant, self.context, self.tool, self.p_TW, frame)
+
+    def task_J(self, q, expressed_in=None) -> np.ndarray:
+        return self.J(q, expressed_in)[self.rows]
+
+    def rank_drop(self, q, tol: float = 1e-7) -> int:
+        J = self.task_J(q)
+        sigma = np.linalg.svd(J, compute_uv=False)
+        rank = int(np.sum(sigma > tol * max(sigma[0], 1.0)))
+        return min(J.shape) - rank
+
+    def random_q(self) -> np.ndarray:
+        return self.rng.uniform(self.lower, self.upper)
+
+    def solve(self, conditions: list[Condition], tries: int = 4) -> list[np.ndarray]:
+        """Configurations within the limits where every condition is zero,
+        from random starts (up to ``tries`` distinct ones)."""
+        out = []
+        if not conditions:
+            return [self.random_q() for _ in range(tries)]
+        margin = 1e-6
+        for _ in range(max(tries * 3, 24)):
+            q0 = self.random_q()
+
+            def residual(q, cs=conditions):
+                return np.array([float(c.function(q)) for c in cs])
+
+            result = least_squares(
+                residual,
+                q0,
+                bounds=(self.lower + margin, self.upper - margin),
+                xtol=1e-15,
+                ftol=1e-15,
+                gtol=1e-15,
+                max_nfev=200,
+            )
+            if np.max(np.abs(result.fun)) < 1e-10:
+                out.append(result.x)
+                if len(out) >= tries:
+                    break
+        return out
+
+    def generic_drop(
+        self, conditions: list[Condition]
+    ) -> tuple[int | None, np.ndarray | None]:
+        """The generic rank drop on {conditions = 0} (the smallest over samples),
+        and a sample configuration; (None, None) if no solution in limits."""
+        samples = self.solve(conditions)
+        if not samples:
+            return None, None
+        drops = [self.rank_drop(q) for q in samples]
+        k = int(np.argmin(drops))
+        return drops[k], samples[k]
+
+
+# --------------------------------------------------------------------------
+# Factors
+# --------------------------------------------------------------------------
+
+
+def _joint_numbers(expr, chain) -> tuple[int, ...]:
+    free = expr.free_symbols
+    out = []
+    for j in chain.joints:
+        syms = {j.q} | ({j.c, j.s} if j.kind == "revolute" else set())
+        if free & syms:
+            out.append(j.index + 1)
+    return tuple(out)
+
+
+def _factors_of(expr, chain) -> list[sp.Expr]:
+    if expr == 0:
+        return []
+    _, factors = sp.factor_list(sp.expand(expr))
+    return [f for f, _ in drop_unit_factors(factors, chain.joints)]
+
+
+def _single_angle(text: str) -> bool:
+    """True if the pretty form uses one angle only (s4, c4, s56, c234...)."""
+    import re
+
+    angles = set(re.findall(r"\b[sc](\d+)\b", text))
+    return len(angles) <= 1
+
+
+def _normalize(expr) -> sp.Expr:
+    """A canonical sign for a factor (leading coefficient positive)."""
+    expr = sp.expand(expr)
+    poly = sp.Poly(expr, *sorted(expr.free_symbols, key=str))
+    return -expr if poly.LC() < 0 else expr
+
+
+def find_conditions(ident: Identifier) -> tuple[list[Condition], list[dict]]:
+    """The candidate conditions (distinct factors) and a table of where each
+    factor comes from (det J11, det J22, minors, det J)."""
+    chain, spec = ident.chain, ident.spec
+    J = ident.J_sym
+    n = len(chain.joints)
+    found: dict[str, Condition] = {}
+    table = []
+
+    def add(expr, block, source, single_angle_only=False):
+        for factor in _factors_of(expr, chain):
+            factor = _normalize(factor)
+            if single_angle_only and not _single_angle(chain.pretty(factor)):
+                continue
+            key = str(factor)
+            if key not in found:
+                found[key] = Condition(
+                    expr=factor,
+                    text=chain.pretty(factor),
+                    block=block,
+                    joints=_joint_numbers(factor, chain),
+                )
+            table.append({"factor": found[key].text, "block": block, "source": source})
+
+    k = spec.position_joints
+    if k == 0:  # no decoupling: the task's own rows
+        Jt = J.extract(ident.rows, list(range(n)))
+        if Jt.shape[0] == Jt.shape[1]:
+            add(Jt.det(method="berkowitz"), "task", "det J")
+        else:
+            for cols in itertools.combinations(range(n), Jt.shape[0]):
+                add(
+                    Jt.extract(list(range(Jt.shape[0])), list(cols)).det(),
+                    "task",
+                    f"minor {cols}",
+                )
+    else:
+        J11 = J[:3, :k]
+        J22 = J[3:, k:]
+        Jw = J[3:, :]
+        if J11.shape == (3, 3):
+            add(J11.det(method="berkowitz"), "position", "det J11")
+        else:
+            for cols in itertools.combinations(range(k), 3):
+                add(
+                    J11.extract([0, 1, 2], list(cols)).det(method="berkowitz"),
+                    "position",
+                    "minor of J11, joints " + ",".join(str(c + 1) for c in cols),
+                )
+        add(J22.det(method="berkowitz"), "wrist", "det J22")
+        if n > 6:
+            for cols in itertools.combinations(range(n), 3):
+                # A single minor's factors are not necessary conditions: keep
+                # the ones in one angle (s5, c4, s56, ...), the candidates of
+                # the J_ω conditions of eq. 4.5 / 4.12.
+                add(
+                    Jw.extract([0, 1, 2], list(cols)).det(method="berkowitz"),
+                    "orientation",
+                    "minor of J_ω",
+                    single_angle_only=True,
+                )
+    conditions = list(found.values())
+    for c in conditions:
+        c.function = chain.lambdify(c.expr)
+    # merge the source table per factor
+    merged: dict[str, dict] = {}
+    for row in table:
+        entry = merged.setdefault(
+            row["factor"], {"factor": row["factor"], "blocks": set(), "sources": set()}
+        )
+        entry["blocks"].add(row["block"])
+        entry["sources"].add(row["source"])
+    factors = [
+        {
+            "factor": e["factor"],
+            "blocks": sorted(e["blocks"]),
+            "sources": sorted(e["sources"])[:4],
+            "n_sources": len(e["sources"]),
+        }
+        for e in merged.values()
+    ]
+    return conditions, factors
+
+
+# --------------------------------------------------------------------------
+# Directions
+# --------------------------------------------------------------------------
+
+
+def _describe_vector(u_W, frames_R, kind, tol=1e-6):
+    """('along y of {1} (= z of {2})', frame, axis) if u is (±) an axis of one
+    or more of the frames."""
+    matches = []
+    for name, R in frames_R:
+        local = R.T @ u_W
+        k = int(np.argmax(np.abs(local)))
+        if abs(abs(local[k]) - 1.0) < tol:
+            matches.append((name, k))
+    if not matches:
+        return None
+    verb = "translation along" if kind == "translation" else "rotation about"
+    (name, k), rest = matches[0], matches[1:]
+    text = f"{verb} {AXIS[k]} of {{{_short(name)}}}"
+    if rest:
+        text += (
+            " (= " + ", ".join(f"{AXIS[j]} of {{{_short(n)}}}" for n, j in rest) + ")"
+        )
+    return text, name, k
+
+
+def _short(frame_name: str) -> str:
+    for prefix in ("link", "dh"):
+        if frame_name.startswith(prefix) and frame_name[len(prefix) :].isdigit():
+            return frame_name[len(prefix) :]
+    return frame_name
+
+
+def singular_directions(
+    ident: Identifier, q: np.ndarray, tol=1e-7
+) -> tuple[list[Direction], list[str]]:
+    """The lost directions at q: zero rows of ⁱJ (4.21) and the left singular
+    vectors for σ = 0 of J_v, J_ω and J, described in the DH frames."""
+    spec, plant = ident.spec, ident.plant
+    plant.SetPositions(ident.context, q)
+    frames = [f for f in spec.dh_frames if plant.HasFrameNamed(f)] or [
+        plant.world_frame().name()
+    ]
+    frames_R = [
+        (f, plant.GetFrameByName(f).CalcPoseInWorld(ident.context).rotation().matrix())
+        for f in frames
+    ]
+    J = ident.J(q)
+    names = ("vx", "vy", "vz", "ωx", "ωy", "ωz")
+    zero_rows = []
+    for name, R in frames_R:
+        Ji = ts.rotation_to_6d(R.T) @ J
+        for r in ident.rows:
+            if np.linalg.norm(Ji[r]) < max(1e-9, tol):
+                kind = "translation along" if r < 3 else "rotation about"
+                zero_rows.append(
+                    f"row {names[r]} of ⁱJ, i = {_short(name)}: "
+                    f"{kind} {AXIS[r % 3]} of {{{_short(name)}}}"
+                )
+    directions: list[Direction] = []
+    p_W = (
+        plant.GetFrameByName(spec.wrist_frame)
+        .CalcPoseInWorld(ident.context)
+        .translation()
+    )
+    rows_v = [r for r in ident.rows if r < 3]
+    rows_w = [r for r in ident.rows if r >= 3]
+    for rows, kind in ((rows_v, "translation"), (rows_w, "rotation")):
+        if not rows:
+            continue
+        sub = J[rows]
+        U, S, _ = np.linalg.svd(sub)
+        S_full = np.zeros(len(rows))
+        S_full[: len(S)] = S
+        lost = [k for k in range(len(rows)) if S_full[k] < tol * max(S_full[0], 1.0)]
+        if not lost:
+            continue
+        B = np.zeros((3, len(lost)))
+        B[[r % 3 for r in rows]] = U[:, lost]
+        directions += _describe_subspace(B, frames_R, kind, p_W, plant, ident, frames)
+    # Left null vectors of the whole task J: coupled directions.
+    Jt = J[ident.rows]
+    U, S, _ = np.linalg.svd(Jt)
+    S_full = np.zeros(len(ident.rows))
+    S_full[: len(S)] = S
+    for k in range(len(ident.rows)):
+        if S_full[k] < tol * max(S_full[0], 1.0):
+            u6 = np.zeros(6)
+            u6[ident.rows] = U[:, k]
+            found = _describe_coupled(u6, frames_R)
+            if found:
+                text, frame, axis = found
+                directions.append(
+                    Direction("coupled", [float(x) for x in u6], text, frame, axis)
+                )
+    return directions, zero_rows
+
+
+def _describe_subspace(B, frames_R, kind, p_W, plant, ident, frames) -> list[Direction]:
+    """Directions for a lost subspace with orthonormal basis B (3×d): frame
+    axes that lie in it (all d from one frame if possible), else B's columns."""
+    d = B.shape[1]
+    if d == 1:
+        u = B[:, 0]
+        found = _describe_vector(u, frames_R, kind)
+        if found is None and kind == "translation":
+            found = _describe_line(u, p_W, plant, ident, frames)
+        text, frame, axis = found or (
+            f"{kind} along {np.round(u, 4).tolist()} (world)",
+            None,
+            None,
+        )
+        return [Direction(kind, [float(x) for x in u], text, frame, axis)]
+    verb = "translation along" if kind == "translation" else "rotation about"
+    spans = []
+    for name, R in frames_R:
+        inside = [k for k in range(3) if np.linalg.norm(B.T @ R[:, k]) > 1 - 1e-6]
+        if len(inside) >= d:
+            spans.append((name, R, inside[:d]))
+    if spans:
+        name, R, axes = spans[0]
+        also = "; ".join(
+            " and ".join(f"{AXIS[k]} of {{{_short(n)}}}" for k in ax)
+            for n, _, ax in spans[1:]
+        )
+        suffix = f" (the lost {kind}s are also {also})" if also else ""
+        return [
+            Direction(
+                kind,
+                [float(x) for x in R[:, k]],
+                f"{verb} {AXIS[k]} of {{{_short(name)}}}" + suffix,
+                name,
+                k,
+            )
+            for k in axes
+        ]
+    return [
+        Direction(
+            kind,
+            [float(x) for x in B[:, k]],
+            f"{kind} along {np.round(B[:, k], 4).tolist()} (world)",
+        )
+        for k in range(d)
+    ]
+
+
+def _describe_line(u, p_W, plant, ident, frames) -> str | None:
+    """'along the line from the origin of {i} to the wrist point' (§4.6.2)."""
+    for name in frames:
+        o = plant.GetFrameByName(name).CalcPoseInWorld(ident.context).translation()
+        d = p_W - o
+        if np.linalg.norm(d) > 1e-6 and abs(abs(u @ d) / np.linalg.norm(d) - 1) < 1e-6:
+            return (
+                f"translation along the line from the origin of {{{_short(name)}}} "
+                "to the wrist point: x of the thesis's frame {B} (eq. 4.19-4.20)",
+                name,
+                -1,
+            )
+    return None
+
+
+def _describe_coupled(u6, frames_R) -> tuple | None:
+    """A left-null vector of J that mixes translation and rotation (§4.5,
+    eq. 4.14), written in the frames where its rotational part lies along one
+    axis (the simplest first: where the translational part does too)."""
+    if np.linalg.norm(u6[:3]) < 1e-6 or np.linalg.norm(u6[3:]) < 1e-6:
+        return None
+    found = []
+    for name, R in frames_R:
+        local = ts.rotation_to_6d(R.T) @ u6
+        w = local[3:] / np.linalg.norm(local[3:])
+        k = int(np.argmax(np.abs(w)))
+        if abs(abs(w[k]) - 1) > 1e-6:
+            continue
+        v = local[:3]
+        axes = [i for i in range(3) if abs(v[i]) > 1e-6 * np.linalg.norm(u6)]
+        if len(axes) == 1:
+            second = f"translation along {AXIS[axes[0]]} of {{{_short(name)}}}"
+        else:
+            unit = np.round(v / np.linalg.norm(v), 4).tolist()
+            second = f"translation along {unit} in {{{_short(name)}}}"
+        found.append(
+            (
+                len(axes) == 1,
+                name,
+                k,
+                f"rotation about {AXIS[k]} of {{{_short(name)}}} with {second}",
+            )
+        )
+    if not found:
+        return None
+    found.sort(key=lambda item: not item[0])  # single-axis translations first
+    simple = [f for f in found if f[0]]
+    best = found[0]
+    text = "coupled: " + best[3]
+    others = [f[3] for f in (simple[1:] if simple else [])]
+    if others:
+        text += " (= " + "; ".join(others) + ")"
+    return text, best[1], best[2]
+
+
+def escape_fraction(ident: Identifier, q) -> float:
+    """How much of the end-effector's second-order motion along the null
+    motions of J at q lies along the lost direction u: max over null
+    vectors v of |uᵀ ẍ₂| / |ẍ₂|, ẍ₂ = d²x/dε² along q + ε v (J v = 0, so the
+    first-order motion is zero)."""
+    J = ident.task_J(q)
+    U, S, Vt = np.linalg.svd(J)
+    rank = int(np.sum(S > 1e-7 * max(S[0], 1.0)))
+    lost = U[:, rank:]
+    null = Vt[rank:]
+    candidates = list(null) + [
+        v / np.linalg.norm(v)
+        for v in (ident.rng.normal(size=len(null)) @ null for _ in range(4))
+    ]
+    h = 1e-3
+
+    def x(qq):
+        ident.plant.SetPositions(ident.context, qq)
+        X = ident.tool.CalcPoseInWorld(ident.context)
+        return X.multiply(ident.p_TW), X.rotation()
+
+    p0, R0 = x(q)
+    best = 0.0
+    for v in candidates:
+        (pp, Rp), (pm, Rm) = x(q + h * v), x(q - h * v)
+        a_p = (pp - 2 * p0 + pm) / h**2
+        a_w = (_rotvec(Rp @ R0.inverse()) + _rotvec(Rm @ R0.inverse())) / h**2
+        acc = np.concatenate([a_p, a_w])[ident.rows]
+        norm = np.linalg.norm(acc)
+        if norm < 1e-6:  # an exact self-motion: nothing moves
+            continue
+        best = max(best, float(np.linalg.norm(lost.T @ acc) / norm))
+    return best
+
+
+def _rotvec(R) -> np.ndarray:
+    aa = R.ToAngleAxis()
+    return aa.angle() * aa.axis()
+
+
+def singularity_type(ident: Identifier, q) -> tuple[str, float]:
+    """Type 1 or type 2 (§4.2, §5.3.4, Table 5.1), decided numerically.
+
+    A null motion of J at the singularity does not move the end-effector to
+    first order; to second order it moves it by ẍ₂. Type 1: the null motion
+    moves the end-effector mostly *along the lost direction*, out of the
+    singularity (the elbow: retracting the straight arm; the planar arm of
+    Fig. 5.1): escape fraction ≥ 0.5. Type 2: it mostly reconfigures the arm
+    (the motion it causes lies in the task directions, which the controller
+    holds) or does not move the end-effector at all (an exact self-motion,
+    the wrist's joint 4 against joint 6), shifting the singular direction:
+    escape fraction < 0.5. Returns the type and the escape fraction.
+    """
+    fraction = escape_fraction(ident, q)
+    return ("type 1" if fraction >= 0.5 else "type 2"), fraction
+
+
+# --------------------------------------------------------------------------
+# Families
+# --------------------------------------------------------------------------
+
+
+def _family(ident, conds, drop, q, parent=None) -> Family:
+    directions, zero_rows = singular_directions(ident, q)
+    return Family(
+        conditions=[c.text for c in conds],
+        rank_drop=int(drop),
+        sample_q_deg=[float(v) for v in _to_display(ident, q)],
+        directions=directions,
+        zero_rows=zero_rows,
+        parent=parent,
+    )
+
+
+def _to_display(ident, q):
+    out = np.array(q, dtype=float).copy()
+    for j in ident.chain.joints:
+        if j.kind == "revolute":
+            out[j.index] = np.degrees(out[j.index])
+    return out
+
+
+def _block(c: Condition) -> str:
+    return "orientation" if c.block in ("orientation", "wrist") else c.block
+
+
+def find_families(ident: Identifier, conditions: list[Condition], max_size: int = 5):
+    """Condition sets whose generic rank drop exceeds that of every proper
+    subset: the families (minimal singular sets, and the sets where a family
+    loses more rank, Table 4.2). Sets of three or more conditions are tried
+    when they extend a family already found or stay within one block."""
+    cache: dict[frozenset, tuple] = {}
+
+    def drop_of(subset):
+        key = frozenset(c.key() for c in subset)
+        if key not in cache:
+            cache[key] = ident.generic_drop(list(subset))
+        return cache[key]
+
+    families: list[tuple[list[Condition], int, np.ndarray]] = []
+    for size in range(1, max_size + 1):
+        for subset in itertools.combinations(conditions, size):
+            keys = {c.key() for c in subset}
+            if size >= 3:
+                extends = any({c.key() for c in f} < keys for f, _, _ in families)
+                one_block = len({_block(c) for c in subset}) == 1 and size <= 4
+                if not (extends or one_block):
+                    continue
+            drop, q = drop_of(subset)
+            if not drop:
+                continue
+            best_sub = 0
+            for r in range(1, size):
+                for sub in itertools.combinations(subset, r):
+                    d, _ = drop_of(sub)
+                    best_sub = max(best_sub, d or 0)
+            if drop > best_sub:
+                families.append((list(subset), drop, q))
+    return _prune(ident, families), drop_of
+
+
+def _prune(ident, families):
+    """Drops a family whose solutions all lie in another family with fewer
+    conditions and at least its rank drop (e.g. s2 ∧ f = 0 where f reduces to
+    s4 c3 on s2 = 0: it is s2 ∧ s4 or s2 ∧ c3, already listed)."""
+    kept = []
+    for conds, drop, q in families:
+        samples = ident.solve(conds, tries=4)
+        redundant = False
+        for other, other_drop, _ in families:
+            if len(other) >= len(conds) or other_drop < drop:
+                continue
+            if all(
+                max(abs(float(c.function(x))) for c in other) < 1e-8 for x in samples
+            ):
+                redundant = True
+                break
+        # the same set written with other factors (equal size, both ways)
+        for other, other_drop, _ in kept:
+            if (
+                len(other) == len(conds)
+                and other_drop == drop
+                and all(
+                    max(abs(float(c.function(x))) for c in other) < 1e-8
+                    for x in samples
+                )
+            ):
+                redundant = True
+                break
+        if not redundant:
+            kept.append((conds, drop, q))
+    return kept
+
+
+def find_subfamilies(ident, conditions, families, drop_of, all_families, max_extra=2):
+    """Table 4.2: each minimal family with one or two more factors of the same
+    block, where they have solutions within the limits (rank drop reported)."""
+    out = []
+    seen = {frozenset(c.key() for c in f) for f, _, _ in all_families}
+    for fam, _, _ in families:
+        block = _block(fam[0])
+        others = [
+            c
+            for c in conditions
+            if _block(c) == block and c.key() not in {x.key() for x in fam}
+        ]
+        for extra in range(1, max_extra + 1):
+            for add in itertools.combinations(others, extra):
+                subset = list(fam) + list(add)
+                key = frozenset(c.key() for c in subset)
+                if key in seen:
+                    continue
+                seen.add(key)
+                d, q = drop_of(subset)
+                if d is None:
+                    continue
+                out.append((subset, d, q, fam))
+    return out
+
+
+def _solutions_text(ident, cond: Condition) -> list[str]:
+    """For a factor of one joint: its roots within the limits, in degrees."""
+    if len(cond.joints) != 1:
+        return []
+    j = cond.joints[0] - 1
+    joint = next(x for x in ident.chain.joints if x.index == j)
+    if joint.kind != "revolute":
+        return []
+    grid = np.linspace(ident.lower[j], ident.upper[j], 20001)
+    q = np.tile(ident.random_q(), (grid.size, 1))
+    q[:, j] = grid
+    values = np.array([float(cond.function(row)) for row in q])
+    roots = []
+    for k in np.nonzero(np.sign(values[:-1]) * np.sign(values[1:]) <= 0)[0]:
+        lo, hi = grid[k], grid[k + 1]
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            qq = q[k].copy()
+            qq[j] = lo
+            f_lo = float(cond.function(qq))
+            qq[j] = mid
+            if np.sign(float(cond.function(qq))) == np.sign(f_lo):
+                lo = mid
+            else:
+                hi = mid
+        root = np.degrees(0.5 * (lo + hi))
+        if not roots or abs(root - roots[-1]) > 1e-6:
+            roots.append(root)
+    return [f"q{j + 1} = {r:.4f}°" for r in roots]
+
+
+def _fixed_joints(ident, conds) -> list[str]:
+    """Joints that take one value on every sampled solution of ``conds``, and
+    the sum of two such neighbours (q5 + q6 of §8.4.1)."""
+    samples = ident.solve(conds, tries=8)
+    if len(samples) < 2:
+        return []
+    Q = np.array(samples)
+    fixed = [
+        j
+        for j in ident.chain.joints
+        if j.kind == "revolute" and np.ptp(Q[:, j.index]) < 1e-5
+    ]
+    out = [f"q{j.index + 1} = {np.degrees(Q[0, j.index]):.4f}°" for j in fixed]
+    for a, b in zip(fixed, fixed[1:], strict=False):
+        if b.index == a.index + 1:
+            total = np.degrees(Q[0, a.index] + Q[0, b.index])
+            out.append(f"q{a.index + 1} + q{b.index + 1} = {total:.4f}°")
+    return out
+
+
+# --------------------------------------------------------------------------
+# Completeness check (§4.7)
+# --------------------------------------------------------------------------
+
+
+def completeness_check(ident: Identifier, conditions: list[Condition]):
+    """§4.7 for a redundant arm with a spherical wrist (see the module doc)."""
+    spec, chain = ident.spec, ident.chain
+    n, k = len(chain.joints), spec.position_joints
+    if n <= 6 or k == 0:
+        return None
+    wrist = [c for c in conditions if c.block == "wrist"]
+    if not wrist:
+        return None
+    w = wrist[0]
+    # The wrist's singular direction: the zero row of J22 in a chain frame.
+    q = ident.solve([w], tries=1)[0]
+    frames = [f for f in spec.dh_frames if ident.plant.HasFrameNamed(f)]
+    # Look first in the frame of the first wrist joint (the thesis's {5} of
+    # the 7-DoF arm, {7} of the PUMA on the XR4000), then in the others.
+    first_wrist = ident.plant.GetJointByName(chain.joints[k].name).child_body().name()
+    if first_wrist in frames:
+        frames = [first_wrist] + [f for f in frames if f != first_wrist]
+    found = None
+    for name in frames:
+        J = ident.J(q, expressed_in=name)
+        J22 = J[3:, k:]
+        for r in range(3):
+            if np.linalg.norm(J22[r]) < 1e-9:
+                found = (name, r)
+                break
+        if found:
+            break
+    if found is None:
+        return None
+    name, r = found
+    J_sym = chain.jacobian(spec.wrist_frame, expressed_in=name)
+    dots = J_sym[3 + r, :k]  # z_i · (singular direction), the J21 part of the row
+    # On the wrist singularity itself (eq. 4.17): s_k = 0, c_k = 1.
+    wrist_joint = next(
+        (
+            j
+            for j in chain.joints
+            if j.kind == "revolute" and sp.expand(w.expr - j.s) == 0
+        ),
+        None,
+    )
+    if wrist_joint is not None:
+        dots = dots.subs({wrist_joint.s: 0, wrist_joint.c: 1})
+    pool: dict[str, Condition] = {}
+    for expr in dots:
+        for factor in _factors_of(expr, chain):
+            factor = _normalize(factor)
+            if str(factor) not in pool:
+                c = Condition(
+                    factor,
+                    chain.pretty(factor),
+                    "candidate",
+                    _joint_numbers(factor, chain),
+                )
+                c.function = chain.lambdify(factor)
+                pool[str(factor)] = c
+    candidates = list(pool.values())
+    results = []
+    for size in range(1, len(candidates) + 1):
+        for subset in itertools.combinations(candidates, size):
+            conds = [w] + list(subset)
+            samples = ident.solve(conds, tries=6)
+            if not samples:
+                continue
+            drops = [ident.rank_drop(x) for x in samples]
+            drop = min(drops)
+            qs = samples[int(np.argmin(drops))]
+            Jw = ident.J(qs)[3:]
+            sw = np.linalg.svd(Jw, compute_uv=False)
+            jw_deficient = bool(sw[-1] < 1e-7 * sw[0])
+            results.append(
+                {
+                    "conditions": [c.text for c in conds],
+                    "J_singular": drop > 0,
+                    "rank_drop": int(drop),
+                    "J_omega_rank_deficient": jw_deficient,
+                    "missed_by_J_omega": bool(drop > 0 and not jw_deficient),
+                    "sample_q_deg": [round(v, 4) for v in _to_display(ident, qs)],
+                }
+            )
+    return CompletenessCheck(
+        wrist_factor=w.text,
+        wrist_direction=f"rotation about {AXIS[r]} of {{{_short(name)}}}",
+        candidate_factors=[c.text for c in candidates],
+        results=results,
+    )
+
+
+# --------------------------------------------------------------------------
+# SVD examples (§4.6.6) and the whole report
+# --------------------------------------------------------------------------
+
+
+def svd_at(ident: Identifier, q_deg, rows=None) -> dict:
+    """U, Σ, V of the task J (or of its ``rows``) at a pose in degrees."""
+    from opspace.diagrams.robots import pose_to_q
+
+    q = pose_to_q(ident.plant, q_deg)
+    J = ident.J(q)[ident.rows if rows is None else list(rows)]
+    U, S, Vt = np.linalg.svd(J)
+    return {
+        "q_deg": [float(v) for v in q_deg],
+        "rows": list(ident.rows if rows is None else rows),
+        "sigma": [float(v) for v in S],
+        "U": np.round(U, 4).tolist(),
+        "V": np.round(Vt.T, 4).tolist(),
+    }
+
+
+def identify(robot: str, *, seed: int = 0) -> IdentificationReport:
+    """The chapter-4 report of ``robot`` (see the module docstring)."""
+    ident = Identifier(robot, seed=seed)
+    conditions, factors = find_conditions(ident)
+    families_raw, drop_of = find_families(ident, conditions)
+    families = []
+    for conds, drop, q in families_raw:
+        fam = _family(ident, conds, drop, q)
+        fam.singularity_type, fam.escape_fraction = singularity_type(ident, q)
+        fam.solutions = (
+            _solutions_text(ident, conds[0]) if len(conds) == 1 else []
+        ) or _fixed_joints(ident, conds)
+        families.append(fam)
+    minimal = [
+        (c, d, q)
+        for c, d, q in families_raw
+        if not any(
+            {x.key() for x in f} < {x.key() for x in c} for f, _, _ in families_raw
+        )
+    ]
+    subfamilies = []
+    for conds, drop, q, parent in find_subfamilies(
+        ident, conditions, minimal, drop_of, families_raw
+    ):
+        fam = _family(ident, conds, drop, q, parent=" ∧ ".join(c.text for c in parent))
+        subfamilies.append(fam)
+    completeness = completeness_check(ident, conditions)
+    notes = []
+    svd_examples = []
+    spec = ident.spec
+    if robot == "planar2r":
+        svd_examples = [svd_at(ident, [0.0, 0.0]), svd_at(ident, [150.0, 0.0])]
+    if robot == "puma560":
+        svd_examples = [svd_at(ident, spec.poses["qB"], rows=(0, 1, 2))]
+        notes.append(
+            "Eq. 4.28-4.30 print σ = 1.4216, 0.1187, 0 for J_v at the head lock "
+            "(q2 = -45°, q3 = 2.9177°); Table A.1 gives the σ above. The singular "
+            "direction (third column of U = ±y0) agrees."
+        )
+        notes.append(
+            "Eq. 4.14 prints -0.06 in row 3, column 1 of ⁴J at qA; Table A.1 gives "
+            "-(d2 + d3) = -0.1501."
+        )
+    poses = []
+    for pose_name in spec.poses:
+        q = spec.pose(ident.plant, pose_name)
+        # named poses are rounded (q3 = 92.6836°): a looser rank tolerance
+        drop = ident.rank_drop(q, tol=1e-5)
+        if drop:
+            directions, zero_rows = singular_directions(ident, q, tol=1e-5)
+            poses.append(
+                {
+                    "pose": pose_name,
+                    "q_deg": [round(float(v), 4) for v in _to_display(ident, q)],
+                    "rank_drop": drop,
+                    "directions": [d.description for d in directions],
+                    "zero_rows": zero_rows,
+                }
+            )
+    return IdentificationReport(
+        robot=robot,
+        poses=poses,
+        joints=[j.name for j in ident.chain.joints],
+        factors=factors,
+        families=families,
+        subfamilies=subfamilies,
+        completeness=completeness,
+        svd_examples=svd_examples,
+        notes=notes,
+    )
+
+
+# --------------------------------------------------------------------------
+# How much of the joint space is singular (§8.4: the mobile base shrinks it)
+# --------------------------------------------------------------------------
+
+
+def singular_region_fraction(
+    ident: Identifier,
+    families: list[list[Condition]],
+    *,
+    samples: int = 20000,
+    relative_threshold: float = 0.05,
+    seed: int = 1,
+) -> float:
+    """Fraction of a uniform sample of the joint space (within the limits)
+    that lies in a singular region D = {q : |s_i(q)| ≤ s0_i} (eq. 5.2) of one
+    of ``families`` (all of a family's factors small at once). s0_i is
+    ``relative_threshold`` times the largest |s_i| over the sample, so that
+    factors in metres and in sines compare."""
+    rng = np.random.default_rng(seed)
+    Q = rng.uniform(ident.lower, ident.upper, size=(samples, ident.lower.size)).T
+    inside = np.zeros(samples, dtype=bool)
+    for conds in families:
+        member = np.ones(samples, dtype=bool)
+        for c in conds:
+            values = np.abs(
+                np.broadcast_to(np.asarray(c.function(Q), dtype=float), (samples,))
+            )
+            member &= values <= relative_threshold * values.max()
+        inside |= member
+    return float(inside.mean())

@@ -1,0 +1,267 @@
+"""Singularity identification (thesis ch. 4) against the thesis's statements."""
+
+import numpy as np
+import pytest
+
+from opspace.analysis.identification import (
+    Identifier,
+    completeness_check,
+    find_conditions,
+    identify,
+    singular_directions,
+    singular_region_fraction,
+    svd_at,
+)
+
+A2, A3, D4 = 0.4318, -0.0203, 0.4331
+
+
+def _by_text(conditions, text):
+    matches = [c for c in conditions if c.text == text]
+    assert matches, f"no factor {text!r} in {[c.text for c in conditions]}"
+    return matches[0]
+
+
+def _proportional(f, g, ident, samples=20):
+    """f(q) = k g(q) for one constant k ≠ 0, at random q."""
+    ratios = []
+    for _ in range(samples):
+        q = ident.random_q()
+        gv = g(q)
+        if abs(gv) > 1e-3:
+            ratios.append(float(f(q)) / gv)
+    return (
+        np.ptp(ratios) < 1e-9 * max(1.0, abs(np.mean(ratios)))
+        and abs(np.mean(ratios)) > 0
+    )
+
+
+# --------------------------------------------------------------------------
+# PUMA 560
+# --------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def puma_report():
+    return identify("puma560")
+
+
+def test_puma_has_exactly_the_three_factors_of_eq_4_2():
+    ident = Identifier("puma560")
+    conditions, _ = find_conditions(ident)
+    assert len(conditions) == 3
+    expected = [
+        lambda q: D4 * np.cos(q[2]) - A3 * np.sin(q[2]),
+        lambda q: (
+            A2 * np.cos(q[1]) + A3 * np.cos(q[1] + q[2]) + D4 * np.sin(q[1] + q[2])
+        ),
+        lambda q: np.sin(q[4]),
+    ]
+    for g in expected:
+        assert sum(_proportional(c.function, g, ident) for c in conditions) == 1
+
+
+def test_puma_families_types_solutions_and_directions(puma_report):
+    families = {
+        f.conditions[0]: f for f in puma_report.families if len(f.conditions) == 1
+    }
+    elbow = families["a3*s3 - d4*c3"]
+    head = families["a2*c2 + a3*c23 + d4*s23"]
+    wrist = families["s5"]
+    assert elbow.solutions == ["q3 = 92.6836°"]
+    assert elbow.singularity_type == "type 1"
+    assert head.singularity_type == "type 2"
+    assert wrist.singularity_type == "type 2"
+    for family in (elbow, head, wrist):
+        assert family.rank_drop == 1
+    # elbow: along the line from the wrist point to the base origin, {B}
+    assert any(
+        "line from the origin of {0} to the wrist point" in d.description
+        for d in elbow.directions
+    )
+    # head: translation along y of {1} (eq. 4.18), a zero row of ¹J
+    assert any(
+        d.description.startswith("translation along y of {1}") for d in head.directions
+    )
+    assert any("i = 1: translation along y of {1}" in z for z in head.zero_rows)
+    # wrist: no zero row in any DH frame (§4.6.3), but a coupled direction
+    assert wrist.zero_rows == []
+    assert any(
+        d.kind == "coupled" and "rotation about x of {4}" in d.description
+        for d in wrist.directions
+    )
+
+
+def test_puma_wrist_at_qA_is_rotation_x4_coupled_with_translation_y4(puma_report):
+    qA = next(p for p in puma_report.poses if p["pose"] == "qA")
+    assert qA["rank_drop"] == 1
+    assert any(
+        "rotation about x of {4} with translation along y of {4}" in d
+        for d in qA["directions"]
+    )
+
+
+def test_puma_head_lock_svd_values_and_direction(puma_report):
+    (svd,) = puma_report.svd_examples
+    # reference/README.md: Table A.1 gives 0.7171, 0.2688, 0 (the thesis
+    # misprints 1.4216, 0.1187); the singular direction is ±y0.
+    np.testing.assert_allclose(svd["sigma"], [0.7171, 0.2688, 0.0], atol=1e-4)
+    np.testing.assert_allclose(np.abs(np.array(svd["U"])[:, 2]), [0, 1, 0], atol=1e-4)
+
+
+# --------------------------------------------------------------------------
+# Planar two-link (eq. 4.22-4.25)
+# --------------------------------------------------------------------------
+
+
+def test_planar_two_link_svd_of_eq_4_24_and_4_25():
+    ident = Identifier("planar2r")
+    conditions, _ = find_conditions(ident)
+    assert [c.text for c in conditions] == ["s2"]
+    V_printed = np.array([[0.9363, -0.3511], [0.3511, 0.9363]])
+    for q, u_singular in (([0.0, 0.0], [-1.0, 0.0]), ([150.0, 0.0], [-0.8660, 0.5000])):
+        svd = svd_at(ident, q)
+        assert svd["sigma"][0] == pytest.approx(8.5440, abs=1e-4)
+        assert svd["sigma"][1] == pytest.approx(0.0, abs=1e-9)
+        V = np.array(svd["V"])
+        for k in range(2):  # columns up to sign
+            assert abs(V[:, k] @ V_printed[:, k]) == pytest.approx(1.0, abs=1e-4)
+        assert abs(np.array(svd["U"])[:, 1] @ u_singular) == pytest.approx(
+            1.0, abs=1e-4
+        )
+
+
+# --------------------------------------------------------------------------
+# Mitsubishi PA-10 (§4.4.3, Table 4.1, Table 4.2)
+# --------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def pa10():
+    ident = Identifier("pa10", seed=3)
+    conditions, _ = find_conditions(ident)
+    return ident, conditions
+
+
+def _drop_and_directions(ident, conditions):
+    drop, q = ident.generic_drop(conditions)
+    assert q is not None, [c.text for c in conditions]
+    directions, _ = singular_directions(ident, q)
+    return drop, [d.description for d in directions]
+
+
+@pytest.mark.parametrize(
+    "names, drop, lost",
+    [
+        (["s4"], 1, ["translation along", "z of {4}"]),  # elbow
+        (["s2", "s4"], 1, ["z of {4}"]),
+        (["s3", "s4"], 1, ["z of {4}"]),
+        (["c3", "s4"], 1, ["z of {4}"]),
+        (["s2", "c3", "s4"], 1, ["z of {4}"]),
+        (["s2", "c3"], 1, ["z of {4}"]),  # internal singularity
+        (["s2", "s3", "s4"], 2, ["z of {4}", "y of {4}"]),
+        # Table 4.2 gives 3 lost DoF at q2 = ... = q5 = 0; with the DH of
+        # reference/README.md that needs the wrist straight too (q6 = 0):
+        # at q2..q5 = 0 alone axis 7 still gives the rotation (2 lost).
+        (["s2", "s3", "s4", "s5"], 2, ["z of {4}", "y of {4}"]),
+        (["s2", "s3", "s4", "s5", "s6"], 3, ["z of {4}", "y of {4}", "x of {4}"]),
+    ],
+)
+def test_pa10_families_and_table_4_2(pa10, names, drop, lost):
+    ident, conditions = pa10
+    found_drop, descriptions = _drop_and_directions(
+        ident, [_by_text(conditions, n) for n in names]
+    )
+    assert found_drop == drop
+    text = " | ".join(descriptions)
+    for words in lost:
+        assert words in text, text
+
+
+def test_pa10_elbow_alone_is_singular_but_s2_alone_is_not(pa10):
+    ident, conditions = pa10
+    assert ident.generic_drop([_by_text(conditions, "s2")])[0] == 0
+    assert ident.generic_drop([_by_text(conditions, "c3")])[0] == 0
+
+
+# --------------------------------------------------------------------------
+# 7-DoF PUMA-like (§4.5, §4.7)
+# --------------------------------------------------------------------------
+
+
+def test_puma7_completeness_check_finds_the_coupled_singularity():
+    ident = Identifier("puma7")
+    conditions, _ = find_conditions(ident)
+    check = completeness_check(ident, conditions)
+    assert check.wrist_factor == "s6"
+    assert check.wrist_direction == "rotation about x of {5}"
+    results = {tuple(r["conditions"]): r for r in check.results}
+    coupled = results[("s6", "s5")]
+    assert coupled["J_singular"] and coupled["missed_by_J_omega"]
+    # the other candidates (with s234 or c5) keep J full rank
+    others = [r for key, r in results.items() if "s5" not in key]
+    assert others and not any(r["J_singular"] for r in others)
+
+
+# --------------------------------------------------------------------------
+# PUMA on the XR4000 (§8.4)
+# --------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def xr4000():
+    ident = Identifier("puma560_xr4000", seed=5)
+    conditions, _ = find_conditions(ident)
+    return ident, conditions
+
+
+def test_xr4000_position_singularity_q5_minus_90_and_q56_plus_2_68(xr4000):
+    from opspace.analysis.identification import _fixed_joints
+
+    ident, conditions = xr4000
+    family = [
+        _by_text(conditions, "a5*c5 + a6*c56 + d7*s56"),
+        _by_text(conditions, "a6*c56 + d7*s56"),
+    ]  # eq. 8.1, 8.2
+    drop, descriptions = _drop_and_directions(ident, family)
+    assert drop == 1
+    assert any(d.startswith("translation along z of {chassis}") for d in descriptions)
+    # within the joint limits only q5 = -90° (arm up) fits, with q5 + q6 = +2.68°
+    solutions = _fixed_joints(ident, family)
+    assert "q5 = -90.0000°" in solutions
+    assert "q5 + q6 = 2.6836°" in solutions
+    # neither condition alone is singular: the base supplies x and y
+    for c in family:
+        assert ident.generic_drop([c])[0] == 0
+
+
+def test_xr4000_orientation_singularity_s7_s8_s56(xr4000):
+    ident, conditions = xr4000
+    triple = [_by_text(conditions, n) for n in ("s8", "s56", "s7")]
+    assert ident.generic_drop(triple)[0] == 1
+    check = completeness_check(ident, conditions)
+    assert check.wrist_factor == "s8"
+    assert check.wrist_direction == "rotation about x of {4}"  # the thesis's {7}
+    results = {tuple(r["conditions"]): r for r in check.results}
+    for pair in (("s8", "s7"), ("s8", "s56"), ("s8", "c7")):
+        assert not results[pair]["J_singular"]
+    assert not any(r["missed_by_J_omega"] for r in check.results)
+
+
+def test_the_base_shrinks_the_singular_part_of_the_joint_space(xr4000):
+    ident_xr, conditions_xr = xr4000
+    ident_puma = Identifier("puma560")
+    conditions_puma, _ = find_conditions(ident_puma)
+    puma = singular_region_fraction(ident_puma, [[c] for c in conditions_puma])
+    xr = singular_region_fraction(
+        ident_xr,
+        [
+            [
+                _by_text(conditions_xr, "a5*c5 + a6*c56 + d7*s56"),
+                _by_text(conditions_xr, "a6*c56 + d7*s56"),
+            ],
+            [_by_text(conditions_xr, n) for n in ("s8", "s56", "s7")],
+        ],
+    )
+    assert 0.05 < puma < 0.5
+    assert xr < puma / 10
