@@ -683,34 +683,34 @@ def find_families(ident: Identifier, conditions: list[Condition], max_size: int 
 
 
 def _prune(ident, families):
-    """Drops a family whose solutions all lie in another family with fewer
-    conditions and at least its rank drop (e.g. s2 ∧ f = 0 where f reduces to
-    s4 c3 on s2 = 0: it is s2 ∧ s4 or s2 ∧ c3, already listed)."""
+    """Drops the families whose solutions all lie in other, simpler families
+    with at least their rank drop: a set with fewer conditions, or one with
+    as many that is a part of it (e.g. f ∧ s2 = 0, where f reduces to s4 c3 on
+    s2 = 0, is the union of s2 ∧ s4 (inside s4 = 0) and s2 ∧ c3: it goes, and
+    s2 ∧ c3 stays). Of two equivalent sets the first is kept."""
+    samples = [ident.solve(conds, tries=4) for conds, _, _ in families]
+
+    def inside(points, conds):
+        return all(max(abs(float(c.function(x))) for c in conds) < 1e-8 for x in points)
+
     kept = []
-    for conds, drop, q in families:
-        samples = ident.solve(conds, tries=4)
-        redundant = False
-        for other, other_drop, _ in families:
-            if len(other) >= len(conds) or other_drop < drop:
-                continue
-            if all(
-                max(abs(float(c.function(x))) for c in other) < 1e-8 for x in samples
-            ):
-                redundant = True
-                break
-        # the same set written with other factors (equal size, both ways)
-        for other, other_drop, _ in kept:
-            if (
-                len(other) == len(conds)
-                and other_drop == drop
-                and all(
-                    max(abs(float(c.function(x))) for c in other) < 1e-8
-                    for x in samples
-                )
-            ):
-                redundant = True
-                break
-        if not redundant:
+    for i, (conds, drop, q) in enumerate(families):
+
+        def covers(j, i=i, conds=conds, drop=drop):
+            other, other_drop, _ = families[j]
+            if j == i or other_drop < drop or len(other) > len(conds):
+                return False
+            if len(other) < len(conds):
+                return True
+            part = inside(samples[j], conds)  # the other set lies inside this one
+            equivalent = part and inside(samples[i], other)
+            return (part and not equivalent) or (equivalent and j < i)
+
+        coverers = [j for j in range(len(families)) if covers(j)]
+        covered = bool(samples[i]) and all(
+            any(inside([x], families[j][0]) for j in coverers) for x in samples[i]
+        )
+        if not covered:
             kept.append((conds, drop, q))
     return kept
 

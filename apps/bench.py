@@ -9,7 +9,8 @@ like:
 * in the same run, the cost of Drake's C++ ``InverseDynamicsController`` (a
   joint-space computed-torque law: M(q) (kp e + kd ė) + C q̇ - τ_g) on the
   same plants, evaluated from Python the same way, and the ratio;
-* the real-time factor of the shipped scenarios (short runs, no replay).
+* the real-time factor of the shipped scenarios (short runs, no replay);
+* the time of the chapter-4 identification of the PUMA 560.
 
 Medians and 99th percentiles over many samples; these machines are shared,
 so read the ratios rather than the absolute numbers.
@@ -120,6 +121,11 @@ def bench(count: int = 2000, scenarios: bool = True) -> dict:
             "ratio_median": osf["median_us"] / idc["median_us"],
         }
     report["target"] = "OSF update <= 100 us median for 9 joints"
+    from opspace.analysis.identification import identify
+
+    start = time.perf_counter()
+    identify("puma560")
+    report["identify_puma560_s"] = time.perf_counter() - start
     if scenarios:
         report["scenarios"] = bench_scenarios(
             {"free_motion": 2.0, "force_steps_fixed_base": 1.0}
@@ -141,6 +147,10 @@ def format_report(report: dict) -> str:
             f"ratio OSF/IDC {entry['ratio_median']:.1f}"
         )
     lines.append(f"  target: {report['target']}")
+    lines.append(
+        f"opspace identify puma560: {report['identify_puma560_s']:.1f} s "
+        "(target: under 30 s)"
+    )
     if "scenarios" in report:
         lines.append("simulation speed (no replay)")
         for name, entry in report["scenarios"].items():

@@ -64,3 +64,20 @@ def test_bad_input_is_one_line_naming_it(args, words):
     assert len(lines) == 1, result.stderr
     for word in words:
         assert word in lines[0]
+
+
+def test_identify_planar_arm_json(capsys):
+    import json
+
+    assert main(["identify", "planar2r", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert [f["factor"] for f in report["factors"]] == ["s2"]
+    (family,) = report["families"]
+    assert family["rank_drop"] == 1 and family["type"] == "type 1"
+    assert report["svd_examples"][0]["sigma"][0] == pytest.approx(8.5440, abs=1e-4)
+
+
+def test_identify_unknown_robot_is_one_line():
+    result = _run("identify", "planar9r")
+    assert result.returncode == 2
+    assert "unknown robot 'planar9r'" in result.stderr
