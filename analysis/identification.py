@@ -682,12 +682,16 @@ def find_families(ident: Identifier, conditions: list[Condition], max_size: int 
     return _prune(ident, families), drop_of
 
 
+def _length(conds) -> int:
+    return sum(len(c.text) for c in conds)
+
+
 def _prune(ident, families):
     """Drops the families whose solutions all lie in other, simpler families
     with at least their rank drop: a set with fewer conditions, or one with
     as many that is a part of it (e.g. f ∧ s2 = 0, where f reduces to s4 c3 on
     s2 = 0, is the union of s2 ∧ s4 (inside s4 = 0) and s2 ∧ c3: it goes, and
-    s2 ∧ c3 stays). Of two equivalent sets the first is kept."""
+    s2 ∧ c3 stays). Of two equivalent sets the more simply written is kept."""
     samples = [ident.solve(conds, tries=4) for conds, _, _ in families]
 
     def inside(points, conds):
@@ -704,7 +708,9 @@ def _prune(ident, families):
                 return True
             part = inside(samples[j], conds)  # the other set lies inside this one
             equivalent = part and inside(samples[i], other)
-            return (part and not equivalent) or (equivalent and j < i)
+            # of two equivalent sets keep the one written more simply
+            simpler = (_length(other), j) < (_length(conds), i)
+            return (part and not equivalent) or (equivalent and simpler)
 
         coverers = [j for j in range(len(families)) if covers(j)]
         covered = bool(samples[i]) and all(

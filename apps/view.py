@@ -105,8 +105,13 @@ def view(
     plant_context = plant.GetMyMutableContextFromRoot(context)
     plant.SetPositions(plant_context, q)
 
-    wrist = plant.GetFrameByName(spec.wrist_frame)
-    J = ts.jacobian(plant, plant_context, wrist)
+    # J of the wrist point as a point of the last body (the operational
+    # frame's), so that every joint has its column.
+    tool = plant.GetFrameByName(spec.operational_frame)
+    p_TW = plant.GetFrameByName(spec.wrist_frame).CalcPose(plant_context, tool)
+    J = ts.jacobian(plant, plant_context, tool, p_TW.translation())[
+        list(spec.task_rows)
+    ]
     sigma = np.linalg.svd(J, compute_uv=False)
     det = float(np.linalg.det(J)) if J.shape[0] == J.shape[1] else float("nan")
     p_WTool = (
@@ -133,7 +138,10 @@ def view(
         file=out,
     )
     if J.shape[0] == J.shape[1]:
-        print(f"det J    {det:.6g} (at the origin of {spec.wrist_frame})", file=out)
+        print(
+            f"det J    {det:.6g} (at the wrist point, origin of {spec.wrist_frame})",
+            file=out,
+        )
     print(f"σ_min J  {sigma[-1]:.6g} of σ_max {sigma[0]:.6g}", file=out)
     if outside:
         names = ", ".join(joints[i].name() for i in outside if i < len(joints))
