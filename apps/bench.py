@@ -47,6 +47,20 @@ def _random_states(plant, robot: str, count: int, seed: int) -> np.ndarray:
     return np.hstack([q, v])
 
 
+def _time_ticks(plant, robot, count, state_port, context, tick, warm_up=50) -> dict:
+    """Times ``tick()`` at ``count`` random states fixed on ``state_port``
+    (the fixing itself is not timed; the first ``warm_up`` are dropped)."""
+    samples = []
+    for k, x in enumerate(_random_states(plant, robot, count + warm_up, seed=1)):
+        state_port.FixValue(context, x)
+        start = time.perf_counter_ns()
+        tick()
+        elapsed = time.perf_counter_ns() - start
+        if k >= warm_up:
+            samples.append(elapsed)
+    return _stats(samples)
+
+
 def bench_osf(robot: str, count: int) -> dict:
     plant = make_robot_plant(robot)
     config = OperationalSpaceControllerConfig(motion_axes=[1, 1, 0, 1, 1, 1])
@@ -58,16 +72,10 @@ def bench_osf(robot: str, count: int) -> dict:
         dut.GetInputPort(name).FixValue(context, np.zeros(6))
     dut.GetInputPort("F_desired").FixValue(context, [0, 0, 10.0, 0, 0, 0])
     dut.GetInputPort("wrench_measured").FixValue(context, [0, 0, -9.0, 0, 0, 0])
-    state_port = dut.GetInputPort("estimated_state")
-    samples = []
-    for k, x in enumerate(_random_states(plant, robot, count + 50, seed=1)):
-        state_port.FixValue(context, x)
-        start = time.perf_counter_ns()
-        dut.EvalUniquePeriodicDiscreteUpdate(context)
-        elapsed = time.perf_counter_ns() - start
-        if k >= 50:  # warm-up
-            samples.append(elapsed)
-    return _stats(samples)
+    return _time_ticks(
+        plant, robot, count, dut.GetInputPort("estimated_state"), context,
+        lambda: dut.EvalUniquePeriodicDiscreteUpdate(context),
+    )  # fmt: skip
 
 
 def bench_inverse_dynamics(robot: str, count: int) -> dict:
@@ -79,17 +87,11 @@ def bench_inverse_dynamics(robot: str, count: int) -> dict:
     )  # fmt: skip
     context = dut.CreateDefaultContext()
     dut.get_input_port_desired_state().FixValue(context, np.zeros(2 * n))
-    state_port = dut.get_input_port_estimated_state()
     output = dut.get_output_port_control()
-    samples = []
-    for k, x in enumerate(_random_states(plant, robot, count + 50, seed=1)):
-        state_port.FixValue(context, x)
-        start = time.perf_counter_ns()
-        output.Eval(context)
-        elapsed = time.perf_counter_ns() - start
-        if k >= 50:
-            samples.append(elapsed)
-    return _stats(samples)
+    return _time_ticks(
+        plant, robot, count, dut.get_input_port_estimated_state(), context,
+        lambda: output.Eval(context),
+    )  # fmt: skip
 
 
 def bench_scenarios(durations: dict) -> dict:

@@ -365,41 +365,14 @@ class OperationalSpaceController(LeafSystem):
                 "carries none"
             )
 
+        args = (J, Jdot_v, A, b, g, f_star, f_ff, tau0, dx, dq0)
+        options = dict(reduction=reduction, virtual=virtual, rcond=cfg.rcond)
         singular = 0.0
         try:
-            result = compute_osf(
-                J,
-                Jdot_v,
-                A,
-                b,
-                g,
-                f_star,
-                f_ff,
-                tau0,
-                dx,
-                dq0,
-                reduction=reduction,
-                virtual=virtual,
-                rcond=cfg.rcond,
-            )
-        except ts.SingularTaskError:
+            result = compute_osf(*args, **options)
+        except ts.SingularTaskError:  # exactly singular: Λ by pseudo-inverse
             singular = 1.0
-            result = compute_osf(
-                J,
-                Jdot_v,
-                A,
-                b,
-                g,
-                f_star,
-                f_ff,
-                tau0,
-                dx,
-                dq0,
-                reduction=reduction,
-                virtual=virtual,
-                rcond=cfg.rcond,
-                on_singular="pinv",
-            )
+            result = compute_osf(*args, **options, on_singular="pinv")
 
         tau = result.tau
         saturated = 0.0
