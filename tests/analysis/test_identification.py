@@ -265,3 +265,54 @@ def test_the_base_shrinks_the_singular_part_of_the_joint_space(xr4000):
     )
     assert 0.05 < puma < 0.5
     assert xr < puma / 10
+
+
+def test_pa10_jacobian_in_frame_4_is_eq_4_7_to_4_9(pa10):
+    """The model's ⁴J at the wrist point is the thesis's eq. 4.7-4.9 exactly.
+
+    This also shows that at q2 = ... = q5 = 0 the last column of ⁴J22,
+    (s6 c5, s5 s6, c6), still turns about x4 unless s6 = 0: Table 4.2's
+    3-DoF loss needs q6 = 0 too (see docs/identification.md)."""
+    import sympy as sp
+
+    ident, _ = pa10
+    chain = ident.chain
+    c = {j.index + 1: j.c for j in chain.joints}
+    s = {j.index + 1: j.s for j in chain.joints}
+    d3, d5 = sp.Symbol("d3", real=True), sp.Symbol("d5", real=True)
+    J11 = sp.Matrix(
+        [
+            [(d5 + d3 * c[4]) * s[2] * s[3], c[3] * (d5 + d3 * c[4]), 0, d5],
+            [
+                c[3] * (d3 + d5 * c[4]) * s[2] + d5 * c[2] * s[4],
+                (-d3 - d5 * c[4]) * s[3],
+                d5 * s[4],
+                0,
+            ],
+            [d3 * s[2] * s[3] * s[4], d3 * c[3] * s[4], 0, 0],
+        ]
+    )  # eq. 4.7
+    J21 = sp.Matrix(
+        [
+            [-c[3] * c[4] * s[2] - c[2] * s[4], c[4] * s[3], -s[4], 0],
+            [s[2] * s[3], c[3], 0, 1],
+            [c[2] * c[4] - c[3] * s[2] * s[4], s[3] * s[4], c[4], 0],
+        ]
+    )  # eq. 4.8
+    J22 = sp.Matrix(
+        [
+            [0, -s[5], c[5] * s[6]],
+            [0, c[5], s[5] * s[6]],
+            [1, 0, c[6]],
+        ]
+    )  # eq. 4.9
+    J4 = chain.jacobian(ident.spec.wrist_frame, expressed_in="dh4")
+    # equal as functions of q (the raw polynomials differ by c_i² + s_i² - 1)
+    difference = chain.lambdify(
+        sp.Matrix.hstack(J4[:3, :4] - J11, J4[3:, :4] - J21, J4[3:, 4:] - J22)
+    )
+    for _ in range(10):
+        np.testing.assert_allclose(
+            np.array(difference(ident.random_q()), dtype=float), 0.0, atol=1e-12
+        )
+    assert J4[:3, 4:] == sp.zeros(3, 3)  # the wrist point: J12 = 0 (eq. 4.10)
