@@ -81,8 +81,9 @@ class ProgressBar:
 
 def simulate(
     station: Station, duration: float, progress=None, seed: int = 0
-) -> tuple[float, bool]:
-    """Runs the station's diagram to ``duration``; (wall seconds, partial).
+) -> tuple[Simulator, float, bool]:
+    """Runs the station's diagram to ``duration``; (the simulator, whose
+    context holds the logs, wall seconds, partial).
 
     ``seed`` seeds every random source of the diagram (the sensor noise)."""
     simulator = Simulator(station.diagram)
@@ -91,7 +92,6 @@ def simulate(
     station.plant.SetPositions(
         station.plant.GetMyMutableContextFromRoot(context), station.q0
     )
-    station._simulator = simulator  # keeps the context alive for the logs
     if station.visualizer is not None:
         station.visualizer.StartRecording(False)
     simulator.Initialize()
@@ -112,11 +112,11 @@ def simulate(
     if station.visualizer is not None:
         station.visualizer.StopRecording()
         station.visualizer.PublishRecording()
-    return wall, partial
+    return simulator, wall, partial
 
 
-def collect_logs(station: Station) -> dict:
-    context = station._simulator.get_context()
+def collect_logs(station: Station, simulator: Simulator) -> dict:
+    context = simulator.get_context()
     logs = {}
     for name, sink in station.loggers.items():
         log = sink.FindLog(context)
@@ -243,8 +243,10 @@ def run(
         configure_scene(meshcat, get_robot(scenario.robot))
     station = build_station(scenario, meshcat=meshcat if record else None)
     bar = ProgressBar(scenario.duration) if progress else None
-    wall, partial = simulate(station, scenario.duration, bar, seed=scenario.seed)
-    logs = collect_logs(station)
+    simulator, wall, partial = simulate(
+        station, scenario.duration, bar, seed=scenario.seed
+    )
+    logs = collect_logs(station, simulator)
     metrics, series = compute_metrics(scenario, station, logs, wall, partial)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
