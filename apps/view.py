@@ -99,6 +99,18 @@ def view(
     MeshcatVisualizer.AddToBuilder(
         builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration)
     )
+    sliders = None
+    if wait:
+        from pydrake.multibody.meshcat import JointSliders
+
+        # JointSliders.Run (below) sets the plant's positions from the
+        # sliders and publishes the diagram whenever they move; it must be a
+        # system of that diagram.
+        # a fine step, so that the requested pose is shown (the sliders round
+        # their values to the step)
+        sliders = builder.AddSystem(
+            JointSliders(meshcat, plant, initial_value=q, step=1e-4)
+        )
     diagram = builder.Build()
     configure_scene(meshcat, spec)
     context = diagram.CreateDefaultContext()
@@ -154,19 +166,14 @@ def view(
         html_path.write_text(meshcat.StaticHtml())
         print(f"saved    {html_path}", file=out)
 
-    if wait:
-        from pydrake.multibody.meshcat import JointSliders
-
-        # JointSliders.Run sets the plant's positions from the sliders and
-        # publishes the diagram whenever they move.
-        sliders = JointSliders(meshcat, plant, initial_value=q)
+    if sliders is not None:
         print(
             "waiting  move the joint sliders in Meshcat; press Escape, the Stop "
             "button or Ctrl-C to quit",
             file=out,
         )
         try:
-            sliders.Run(diagram, timeout=wait_timeout)
+            q = sliders.Run(diagram, timeout=wait_timeout)
         except KeyboardInterrupt:
             pass
         meshcat.DeleteAddedControls()

@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from opspace.apps.cli import main
@@ -81,3 +82,14 @@ def test_identify_unknown_robot_is_one_line():
     result = _run("identify", "planar9r")
     assert result.returncode == 2
     assert "unknown robot 'planar9r'" in result.stderr
+
+
+def test_view_with_sliders_runs_until_its_timeout(capsys):
+    """The interactive mode (JointSliders in the diagram) starts and returns."""
+    from opspace.apps.view import view
+
+    result = view("puma560", pose="qA", wait=True, wait_timeout=0.3)
+    assert "waiting" in capsys.readouterr().out
+    assert result.q.shape == (6,)
+    # the sliders round to their step of 1e-4 rad
+    np.testing.assert_allclose(np.rad2deg(result.q[2]), 135.0, atol=0.006)
