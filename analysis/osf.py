@@ -30,7 +30,6 @@ from scipy.linalg import block_diag
 
 from opspace.analysis.task_space import (
     inertia_and_spectrum,
-    rotation_to_6d,
     skew,
 )
 
@@ -59,8 +58,10 @@ def selection_matrices(R_WT, motion_axes) -> tuple[np.ndarray, np.ndarray]:
     sigma = np.asarray(motion_axes, dtype=float).reshape(6)
     if not np.all((sigma == 0.0) | (sigma == 1.0)):
         raise ValueError(f"motion_axes must be 0/1 flags, got {list(sigma)}")
-    R6 = rotation_to_6d(R_WT)
-    Omega = (R6 * sigma) @ R6.T
+    R = R_WT.matrix() if hasattr(R_WT, "matrix") else np.asarray(R_WT, dtype=float)
+    Omega = np.zeros((6, 6))
+    Omega[:3, :3] = (R * sigma[:3]) @ R.T
+    Omega[3:, 3:] = (R * sigma[3:]) @ R.T
     return Omega, np.eye(6) - Omega
 
 
@@ -182,19 +183,28 @@ def compute_osf(
     n = A.shape[0]
     dx = np.zeros(6) if dx is None else np.asarray(dx, dtype=float)
     dq0 = np.zeros(n) if dq0 is None else np.asarray(dq0, dtype=float)
-    P = np.eye(6) if reduction is None else reduction.P
-    J_task = P @ J
-    Jdot_v_task = P @ Jdot_v
-    f_star_task = P @ f_star
-    f_ff_task = P @ f_feedforward
-    dx_task = P @ dx
+    if reduction is None:
+        J_task, Jdot_v_task, f_star_task, f_ff_task, dx_task = (
+            J,
+            Jdot_v,
+            f_star,
+            f_feedforward,
+            dx,
+        )
+    else:
+        P = reduction.P
+        J_task = P @ J
+        Jdot_v_task = P @ Jdot_v
+        f_star_task = P @ f_star
+        f_ff_task = P @ f_feedforward
+        dx_task = P @ dx
     A_task, b_task, g_task = A, b, g
     tau0_task, dq0_task = tau0, dq0
     k = 0
     if virtual is not None:
         J_v = np.asarray(virtual.J_v, dtype=float).reshape(6, -1)
         k = J_v.shape[1]
-        J_task = np.hstack([J_task, P @ J_v])
+        J_task = np.hstack([J_task, J_v if reduction is None else reduction.P @ J_v])
         A_task = block_diag(A, np.asarray(virtual.A_v, dtype=float).reshape(k, k))
         b_task = np.concatenate([b, np.zeros(k)])
         g_task = np.concatenate([g, np.zeros(k)])
