@@ -53,7 +53,6 @@ class Condition:
     block: str  # "position" | "orientation" | "wrist" | "task"
     joints: tuple[int, ...]  # 1-based joint numbers it depends on
     function: object = field(repr=False, default=None)
-    gradient: object = field(repr=False, default=None)
 
     def key(self) -> str:
         return str(sp.expand(self.expr))

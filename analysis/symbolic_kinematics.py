@@ -187,17 +187,6 @@ class SymbolicChain:
             J = sp.Matrix(sp.BlockDiagMatrix(R.T, R.T)) * J
         return J.expand()
 
-    def substitutions(self, q: np.ndarray) -> dict:
-        """{symbol: value} for the joint symbols at q and the parameters."""
-        subs = dict(self.values)
-        for j in self.joints:
-            value = float(q[j.index])
-            subs[j.q] = value
-            if j.kind == "revolute":
-                subs[j.c] = np.cos(value)
-                subs[j.s] = np.sin(value)
-        return subs
-
     def symbols(self) -> list[sp.Symbol]:
         """The joint symbols, in the order :meth:`lambdify` expects them."""
         out = []
