@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import block_diag
+from scipy.linalg.lapack import dposv as _dposv
 
 from opspace.analysis.task_space import (
     inertia_and_spectrum,
@@ -121,7 +122,17 @@ class VirtualJoints:
     dq0_v: np.ndarray
 
 
-@dataclass(frozen=True)
+def _solve_spd(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """A⁻¹ B for the symmetric positive definite inertia A, by Cholesky
+    (LAPACK dposv called directly: a third of ``np.linalg.solve``'s cost on
+    these small matrices); a general solve if A is not positive definite."""
+    _, X, info = _dposv(A, B)
+    if info != 0:
+        return np.linalg.solve(A, B)
+    return X
+
+
+@dataclass(slots=True)
 class OsfResult:
     """Output of :func:`compute_osf`.
 
@@ -132,7 +143,7 @@ class OsfResult:
         dq_virtual: k virtual-joint velocities of the velocity dual.
         f: the task force, in the (reduced) task coordinates.
         J: the effective m×(n+k) task Jacobian the law ran on.
-        Lambda, Jbar, N: its Λ, J̄, N.
+        Lambda, Jbar: its Λ and J̄; ``N`` = I - J̄ J is formed on demand.
         spectrum: eigenvalues of J A⁻¹ Jᵀ = Λ⁻¹, ascending.
     """
 
@@ -144,8 +155,12 @@ class OsfResult:
     J: np.ndarray
     Lambda: np.ndarray
     Jbar: np.ndarray
-    N: np.ndarray
     spectrum: np.ndarray
+
+    @property
+    def N(self) -> np.ndarray:
+        """The null-space projector N = I - J̄ J (2.1) of the effective task."""
+        return np.eye(self.J.shape[1]) - self.Jbar @ self.J
 
 
 def compute_osf(
@@ -181,55 +196,43 @@ def compute_osf(
         rcond, on_singular: passed to :func:`operational_space_inertia`.
     """
     n = A.shape[0]
-    dx = np.zeros(6) if dx is None else np.asarray(dx, dtype=float)
+    m = J.shape[0]
+    dx = np.zeros(m) if dx is None else np.asarray(dx, dtype=float)
     dq0 = np.zeros(n) if dq0 is None else np.asarray(dq0, dtype=float)
-    if reduction is None:
-        J_task, Jdot_v_task, f_star_task, f_ff_task, dx_task = (
-            J,
-            Jdot_v,
-            f_star,
-            f_feedforward,
-            dx,
-        )
-    else:
+    if reduction is not None:
         P = reduction.P
-        J_task = P @ J
-        Jdot_v_task = P @ Jdot_v
-        f_star_task = P @ f_star
-        f_ff_task = P @ f_feedforward
-        dx_task = P @ dx
-    A_task, b_task, g_task = A, b, g
-    tau0_task, dq0_task = tau0, dq0
-    k = 0
+        J, Jdot_v, f_star, f_feedforward, dx = (
+            P @ J, P @ Jdot_v, P @ f_star, P @ f_feedforward, P @ dx
+        )  # fmt: skip
     if virtual is not None:
         J_v = np.asarray(virtual.J_v, dtype=float).reshape(6, -1)
         k = J_v.shape[1]
-        J_task = np.hstack([J_task, J_v if reduction is None else reduction.P @ J_v])
-        A_task = block_diag(A, np.asarray(virtual.A_v, dtype=float).reshape(k, k))
-        b_task = np.concatenate([b, np.zeros(k)])
-        g_task = np.concatenate([g, np.zeros(k)])
-        tau0_task = np.concatenate([tau0, np.asarray(virtual.tau0_v, dtype=float)])
-        dq0_task = np.concatenate([dq0, np.asarray(virtual.dq0_v, dtype=float)])
-    A_inv_JT = np.linalg.solve(A_task, J_task.T)
+        J = np.hstack([J, J_v if reduction is None else reduction.P @ J_v])
+        A = block_diag(A, np.asarray(virtual.A_v, dtype=float).reshape(k, k))
+        b = np.concatenate([b, np.zeros(k)])
+        g = np.concatenate([g, np.zeros(k)])
+        tau0 = np.concatenate([tau0, np.asarray(virtual.tau0_v, dtype=float)])
+        dq0 = np.concatenate([dq0, np.asarray(virtual.dq0_v, dtype=float)])
+    A_inv_JT = _solve_spd(A, J.T)
     Lambda, spectrum = inertia_and_spectrum(
-        J_task, A_inv_JT, rcond=rcond, on_singular=on_singular
+        J, A_inv_JT, rcond=rcond, on_singular=on_singular
     )
     Jbar = A_inv_JT @ Lambda  # (2.44)
-    N = np.eye(J_task.shape[1]) - Jbar @ J_task  # (2.1)
-    mu = Jbar.T @ b_task - Lambda @ Jdot_v_task  # (2.5)
-    p = Jbar.T @ g_task  # (2.5)
-    f = Lambda @ f_star_task + mu + p + f_ff_task  # (2.11-2.13)
-    tau_all = J_task.T @ f + N.T @ tau0_task  # (2.1)
-    dq_all = Jbar @ dx_task + N @ dq0_task  # (Table 8.1)
+    # μ + p = J̄ᵀ (b + g) - Λ J̇q̇ (2.5), so (2.11-2.13) reads
+    # f = Λ (f* - J̇q̇) + J̄ᵀ (b + g) + f_ff.
+    f = Lambda @ (f_star - Jdot_v) + Jbar.T @ (b + g) + f_feedforward
+    # τ = Jᵀ f + Nᵀ τ0 (2.1) and δq = J̄ δx + N δq0 (Table 8.1), with
+    # N = I - J̄ J applied without forming it: Nᵀ τ0 = τ0 - Jᵀ (J̄ᵀ τ0).
+    tau_all = J.T @ (f - Jbar.T @ tau0) + tau0
+    dq_all = Jbar @ (dx - J @ dq0) + dq0
     return OsfResult(
         tau=tau_all[:n],
         tau_virtual=tau_all[n:],
         dq=dq_all[:n],
         dq_virtual=dq_all[n:],
         f=f,
-        J=J_task,
+        J=J,
         Lambda=Lambda,
         Jbar=Jbar,
-        N=N,
         spectrum=spectrum,
     )

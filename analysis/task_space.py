@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.math import RotationMatrix
 from pydrake.multibody.tree import Frame, JacobianWrtVariable
+from scipy.linalg.lapack import dsyevd as _dsyevd
 
 __all__ = [
     "SingularTaskError",
@@ -246,13 +247,16 @@ def inertia_and_spectrum(
     J A⁻¹ Jᵀ (ascending); see :func:`operational_space_inertia`."""
     if on_singular not in ("raise", "pinv"):
         raise ValueError(f"on_singular must be 'raise' or 'pinv', not {on_singular!r}")
-    Lambda_inv = J @ A_inv_JT
-    Lambda_inv = 0.5 * (Lambda_inv + Lambda_inv.T)
-    eigenvalues, eigenvectors = np.linalg.eigh(Lambda_inv)
-    threshold = rcond * max(eigenvalues[-1], 0.0)
-    keep = eigenvalues > threshold
-    if keep.all() and eigenvalues[-1] > 0.0:
+    # LAPACK's symmetric eigensolver reads one triangle of J A⁻¹ Jᵀ (no
+    # symmetrization needed); called directly, it costs a third of eigh.
+    eigenvalues, eigenvectors, info = _dsyevd(J @ A_inv_JT, compute_v=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"eigen-decomposition of J A⁻¹ Jᵀ failed ({info})")
+    largest = float(eigenvalues[-1])
+    threshold = rcond * max(largest, 0.0)
+    if float(eigenvalues[0]) > threshold and largest > 0.0:  # ascending order
         return (eigenvectors / eigenvalues) @ eigenvectors.T, eigenvalues
+    keep = eigenvalues > threshold
     rank = int(np.count_nonzero(keep))
     if on_singular == "raise":
         raise SingularTaskError(

@@ -60,15 +60,10 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
+from scipy.linalg.lapack import dsyevd as _dsyevd
 
 from opspace.analysis import task_space as ts
-from opspace.analysis.osf import (
-    TaskReduction,
-    VirtualJoints,
-    compute_osf,
-    selection_matrices,
-    wrench_at_point,
-)
+from opspace.analysis.osf import TaskReduction, VirtualJoints, compute_osf
 
 DIAGNOSTICS_NAMES = (
     "e_vx",
@@ -198,8 +193,15 @@ class OperationalSpaceController(LeafSystem):
         nq, nv = controller_plant.num_positions(), controller_plant.num_velocities()
         self._nq, self._nv = nq, nv
         self._k = int(num_virtual_joints)
-        # X_ST is fixed (tool and sensor on one body chain): compute it once.
-        self._X_ST = self._frame_T.CalcPose(self._plant_context, self._frame_S)
+        # X_TS is fixed (tool and sensor on one body chain): the wrench map
+        # from S to T, [f; m]_T = Φ_TS [f; m]_S, f_T = R_TS f_S,
+        # m_T = R_TS m_S + p_TS × f_T, is computed once.
+        X_TS = self._frame_S.CalcPose(self._plant_context, self._frame_T)
+        R_TS = X_TS.rotation().matrix()
+        Phi_TS = np.zeros((6, 6))
+        Phi_TS[:3, :3] = Phi_TS[3:, 3:] = R_TS
+        Phi_TS[3:, :3] = ts.skew(X_TS.translation()) @ R_TS
+        self._minus_Phi_TS = -Phi_TS  # f_contact = -f_sensor (2.9)
         # Effort limits in generalized-velocity order.
         B = controller_plant.MakeActuationMatrix()
         limits = np.full(controller_plant.num_actuators(), np.inf)
@@ -209,6 +211,12 @@ class OperationalSpaceController(LeafSystem):
         rows, cols = np.nonzero(B)
         self._effort_limit[rows] = limits[cols]
         self._sigma = np.asarray(config.motion_axes, dtype=float)
+        self._force_axes = 1.0 - self._sigma
+        self._force_kp = config.force_kp * self._force_axes
+        self._force_ki = config.force_ki * self._force_axes
+        self._force_kv = config.force_kv * self._force_axes
+        self._posture = config.posture_kp != 0.0 or config.posture_kd != 0.0
+        self._saturated_index = DIAGNOSTICS_NAMES.index("saturated")
         wn, zeta = config.natural_frequency, config.damping_ratio
         self._kp, self._kv = wn**2, 2.0 * zeta * wn
         self._posture_q = (
@@ -267,23 +275,24 @@ class OperationalSpaceController(LeafSystem):
     def _update(self, context, discrete_state) -> None:
         cfg = self._config
         plant, pc = self._plant, self._plant_context
+        sigma, force_axes = self._sigma, self._force_axes
         x = self._state_port.Eval(context)
         q, v = x[: self._nq], x[self._nq :]
         plant.SetPositionsAndVelocities(pc, x)
 
         # The q the posture potential holds (first tick's q unless given).
-        q_init = discrete_state.get_mutable_vector(self._q_initial_index)
-        if q_init.GetAtIndex(self._nq) == 0.0:
-            q_init.SetFromVector(np.concatenate([q, [1.0]]))
-        q_d = (
-            self._posture_q
-            if self._posture_q is not None
-            else q_init.value()[: self._nq]
-        )
+        if self._posture_q is not None:
+            q_d = self._posture_q
+        else:
+            q_init = discrete_state.get_mutable_value(self._q_initial_index)
+            if q_init[self._nq] == 0.0:
+                q_init[: self._nq] = q
+                q_init[self._nq] = 1.0
+            q_d = q_init[: self._nq]
 
         # Model update (own model).
         X_WT = self._frame_T.CalcPoseInWorld(pc)
-        R_WT = X_WT.rotation()
+        R_WT = X_WT.rotation().matrix()
         J = ts.jacobian(plant, pc, self._frame_T)
         Jdot_v = ts.jacobian_dot_times_v(plant, pc, self._frame_T)
         A = ts.mass_matrix(plant, pc)
@@ -293,62 +302,57 @@ class OperationalSpaceController(LeafSystem):
 
         # Motion law (2.2) in W.
         X_d = self._X_port.Eval(context)
-        e = np.concatenate(
-            [
-                X_WT.translation() - X_d.translation(),
-                ts.orientation_error(R_WT, X_d.rotation()),
-            ]
-        )
+        e = np.empty(6)
+        e[:3] = X_WT.translation() - X_d.translation()
+        e[3:] = ts.orientation_error(R_WT, X_d.rotation().matrix())
         V_d = self._V_port.Eval(context)
-        A_d = self._A_port.Eval(context)
-        f_star_motion = A_d - self._kv * (V_WT - V_d) - self._kp * e
+        f_star_motion = self._A_port.Eval(context) - self._kv * (V_WT - V_d)
+        f_star_motion -= self._kp * e
 
-        # Force law (2.8) in T.
-        Omega, Omega_bar = selection_matrices(R_WT, self._sigma)
-        R6_WT = ts.rotation_to_6d(R_WT)
-        X_WS = X_WT @ self._X_ST.inverse()
-        p_ST_W = X_WS.rotation() @ self._X_ST.translation()
-        f_sensor_W = wrench_at_point(
-            self._F_port.Eval(context), X_WS.rotation(), p_ST_W
-        )
-        f_contact_W = -f_sensor_W  # (2.9)
+        # The task specification (2.14-2.16) is made in T:
+        # Ω = R diag(σ) Rᵀ, Ω̄ = R diag(1 - σ) Rᵀ, R = blockdiag(R_WT, R_WT).
+        R6 = np.zeros((6, 6))
+        R6[:3, :3] = R6[3:, 3:] = R_WT
+        Omega = (R6 * sigma) @ R6.T
+
+        # Force law (2.8) in T. The sensor's wrench [f; m] at S in S is moved
+        # to T by a constant 6×6 (one body), and f_contact = -f_sensor (2.9).
+        f_contact_T = self._minus_Phi_TS @ self._F_port.Eval(context)
         F_d_T = self._Fd_port.Eval(context)
-        force_axes = 1.0 - self._sigma
-        e_f_T = force_axes * (F_d_T - R6_WT.T @ f_contact_W)
-        integral = discrete_state.get_mutable_vector(self._integral_index)
-        saturated_before = bool(
-            context.get_discrete_state(self._diag_index).GetAtIndex(
-                DIAGNOSTICS_NAMES.index("saturated")
-            )
+        e_f_T = force_axes * (F_d_T - f_contact_T)
+        I_f = discrete_state.get_mutable_value(self._integral_index)
+        saturated_before = context.get_discrete_state(self._diag_index).GetAtIndex(
+            self._saturated_index
         )
-        I_f = integral.value().copy()
-        in_contact = np.linalg.norm(f_contact_W[:3]) > cfg.force_integral_threshold
+        f_c = f_contact_T[:3]
+        in_contact = f_c @ f_c > cfg.force_integral_threshold**2
         if in_contact and not saturated_before:  # conditional integration
-            I_f = np.clip(
-                I_f + cfg.period * e_f_T,
-                -cfg.force_integral_limit,
-                cfg.force_integral_limit,
-            )
-        integral.SetFromVector(I_f * force_axes)
-        V_T = R6_WT.T @ V_WT
-        f_star_force_T = force_axes * (
-            cfg.force_kp * e_f_T + cfg.force_ki * I_f - cfg.force_kv * V_T
-        )
-        f_star = Omega @ f_star_motion + R6_WT @ f_star_force_T
+            I_f += cfg.period * e_f_T
+            np.minimum(I_f, cfg.force_integral_limit, out=I_f)
+            np.maximum(I_f, -cfg.force_integral_limit, out=I_f)
+        # f*_force = kp e_f + ki ∫e_f - kv V on the force axes (gains masked).
+        f_star_force_T = self._force_kp * e_f_T + self._force_ki * I_f
+        f_star_force_T -= self._force_kv * (R6.T @ V_WT)
+        f_star = Omega @ f_star_motion + R6 @ f_star_force_T
         if cfg.force_feedforward == "measured":
-            f_ff = Omega_bar @ f_contact_W
+            f_ff = R6 @ (force_axes * f_contact_T)
         elif cfg.force_feedforward == "desired":
-            f_ff = R6_WT @ (force_axes * F_d_T)
+            f_ff = R6 @ (force_axes * F_d_T)
         else:
             f_ff = np.zeros(6)
 
         # Null space (5.3) and the velocity dual's inputs.
-        tau0 = -A @ (cfg.posture_kp * (q - q_d) + cfg.posture_kd * v)
-        dq0 = -cfg.posture_kp * (q - q_d)
+        if self._posture:
+            q_err = q - q_d
+            tau0 = A @ (cfg.posture_kp * q_err + cfg.posture_kd * v)
+            tau0 *= -1.0
+            dq0 = -cfg.posture_kp * q_err
+        else:
+            tau0, dq0 = np.zeros(self._nv), np.zeros(self._nv)
         if self._tau0_port.HasValue(context):
-            tau0 = tau0 + self._tau0_port.Eval(context)
+            tau0 += self._tau0_port.Eval(context)
         if self._dq0_port.HasValue(context):
-            dq0 = dq0 + self._dq0_port.Eval(context)
+            dq0 += self._dq0_port.Eval(context)
         dx = Omega @ (V_d - cfg.velocity_gain * e)
 
         reduction = None
@@ -376,22 +380,21 @@ class OperationalSpaceController(LeafSystem):
 
         tau = result.tau
         saturated = 0.0
-        if cfg.apply_effort_limits:
-            clipped = np.clip(tau, -self._effort_limit, self._effort_limit)
-            saturated = float(np.any(clipped != tau))
-            tau = clipped
-        discrete_state.get_mutable_vector(self._tau_index).SetFromVector(tau)
-        discrete_state.get_mutable_vector(self._dq_index).SetFromVector(result.dq)
+        if cfg.apply_effort_limits and (np.abs(tau) > self._effort_limit).any():
+            saturated = 1.0
+            tau = np.clip(tau, -self._effort_limit, self._effort_limit)
+        discrete_state.set_value(self._tau_index, tau)
+        discrete_state.set_value(self._dq_index, result.dq)
         if self._k > 0:
-            discrete_state.get_mutable_vector(self._tau_v_index).SetFromVector(
-                result.tau_virtual
-            )
-        JJT = result.J @ result.J.T
-        sigma_min = np.sqrt(max(np.linalg.eigvalsh(JJT)[0], 0.0))
+            discrete_state.set_value(self._tau_v_index, result.tau_virtual)
+        J_eff = result.J
+        sigma_min_sq = _dsyevd(J_eff @ J_eff.T, compute_v=0)[0][0]
         spectrum = result.spectrum  # eigenvalues of Λ⁻¹
         cond = spectrum[-1] / spectrum[0] if spectrum[0] > 0 else np.inf
-        diagnostics = np.concatenate([e, e_f_T, [sigma_min, cond, saturated, singular]])
-        discrete_state.get_mutable_vector(self._diag_index).SetFromVector(diagnostics)
+        diagnostics = discrete_state.get_mutable_value(self._diag_index)
+        diagnostics[:6] = e
+        diagnostics[6:12] = e_f_T
+        diagnostics[12:] = (np.sqrt(max(sigma_min_sq, 0.0)), cond, saturated, singular)
 
 
 class _NoReduction:

@@ -240,3 +240,107 @@ def test_bad_configuration_names_the_field(field, value, words):
     config = OperationalSpaceControllerConfig(**{field: value})
     with pytest.raises(ValueError, match=words):
         OperationalSpaceController(make_robot_plant("puma560"), config)
+
+
+def _naive_law(plant, config, x, X_d, V_d, A_d, F_d, F_S_S, tau0_in, dq0_in, q_d):
+    """The whole law written out from the thesis with explicit matrices
+    (Ω, Ω̄ of 2.14, Λ by inversion, N formed, μ and p of 2.5 kept apart),
+    for a first tick in contact (the force integral then holds period·e_f)."""
+    nq = plant.num_positions()
+    q, v = x[:nq], x[nq:]
+    pc = plant.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(pc, x)
+    T = plant.GetFrameByName("tool")
+    S = plant.GetFrameByName("ft_sensor")
+    X_WT = T.CalcPoseInWorld(pc)
+    R = X_WT.rotation().matrix()
+    J = ts.jacobian(plant, pc, T)
+    Jdot_v = ts.jacobian_dot_times_v(plant, pc, T)
+    A = ts.mass_matrix(plant, pc)
+    b = ts.coriolis_vector(plant, pc)
+    g = ts.gravity_vector(plant, pc)
+    # Ω = blockdiag(R S_F Rᵀ, R S_M Rᵀ) (2.14), Ω̄ = I - Ω.
+    sigma = np.asarray(config.motion_axes, float)
+    Omega = np.zeros((6, 6))
+    Omega[:3, :3] = R @ np.diag(sigma[:3]) @ R.T
+    Omega[3:, 3:] = R @ np.diag(sigma[3:]) @ R.T
+    Omega_bar = np.eye(6) - Omega
+    R6 = np.kron(np.eye(2), R)
+    # Contact wrench at T in W: f_contact = -f_sensor (2.9), moment shifted.
+    X_WS = S.CalcPoseInWorld(pc)
+    f_W = X_WS.rotation().matrix() @ F_S_S[:3]
+    m_S_W = X_WS.rotation().matrix() @ F_S_S[3:]
+    p_TS_W = X_WS.translation() - X_WT.translation()
+    f_contact_W = -np.concatenate([f_W, m_S_W + np.cross(p_TS_W, f_W)])
+    # Motion law (2.2).
+    e = np.concatenate(
+        [X_WT.translation() - X_d.translation(),
+         ts.orientation_error(R, X_d.rotation().matrix())]
+    )  # fmt: skip
+    wn, zeta = config.natural_frequency, config.damping_ratio
+    V = J @ v
+    f_motion = A_d - 2 * zeta * wn * (V - V_d) - wn**2 * e
+    # Force law (2.8) in T, first tick: ∫e_f = period·e_f.
+    mask = 1.0 - sigma
+    e_f = mask * (F_d - R6.T @ f_contact_W)
+    f_force_T = mask * (
+        config.force_kp * e_f
+        + config.force_ki * config.period * e_f
+        - config.force_kv * (R6.T @ V)
+    )
+    Lambda = np.linalg.inv(J @ np.linalg.inv(A) @ J.T)
+    Jbar = np.linalg.inv(A) @ J.T @ Lambda
+    N = np.eye(plant.num_velocities()) - Jbar @ J
+    mu = Jbar.T @ b - Lambda @ Jdot_v
+    p = Jbar.T @ g
+    f = (
+        Lambda @ Omega @ f_motion + mu + p + Lambda @ R6 @ f_force_T
+        + Omega_bar @ f_contact_W
+    )  # fmt: skip
+    tau0 = -A @ (config.posture_kp * (q - q_d) + config.posture_kd * v) + tau0_in
+    tau = J.T @ f + N.T @ tau0
+    dq0 = -config.posture_kp * (q - q_d) + dq0_in
+    dq = Jbar @ (Omega @ (V_d - config.velocity_gain * e)) + N @ dq0
+    return tau, dq, e, e_f
+
+
+@pytest.mark.parametrize("robot", ["puma560", "puma560_xr4000"])
+def test_outputs_equal_a_naive_evaluation_of_the_law(robot):
+    """τ (2.1, 2.11-2.13) and δq (Table 8.1) against explicit matrices, at a
+    random state with every input non-zero, mixed force/motion axes, a posture
+    and both null-space ports."""
+    plant = make_robot_plant(robot)
+    config = OperationalSpaceControllerConfig(
+        motion_axes=[1, 0, 1, 1, 1, 0],
+        posture_kp=4.0,
+        posture_kd=1.5,
+        apply_effort_limits=False,
+    )
+    n = plant.num_velocities()
+    rng = np.random.default_rng(7)
+    q = get_robot(robot).pose(plant, "home") + rng.normal(scale=0.2, size=n)
+    config.posture_q = list(q + rng.normal(scale=0.1, size=n))
+    x = np.concatenate([q, rng.normal(scale=0.3, size=n)])
+    X_d = RigidTransform(
+        RotationMatrix.MakeXRotation(0.2) @ _tool_pose(plant, q).rotation(),
+        _tool_pose(plant, q).translation() + [0.01, -0.02, 0.015],
+    )
+    V_d, A_d = rng.normal(size=6), rng.normal(size=6)
+    F_d = np.array([0.0, 12.0, 0.0, 0.0, 0.0, 0.4])
+    F_S_S = np.array([1.0, -3.0, -9.0, 0.2, -0.1, 0.05])  # |f| above threshold
+    tau0_in, dq0_in = rng.normal(size=n), rng.normal(size=n)
+    dut = OperationalSpaceController(plant, config)
+    context = dut.CreateDefaultContext()
+    _fix_inputs(dut, context, x, X_d, V_d, A_d, F_d, F_S_S)
+    dut.GetInputPort("tau0").FixValue(context, tau0_in)
+    dut.GetInputPort("dq0").FixValue(context, dq0_in)
+    tau, dq, diag = _step(dut, context)
+    tau_ref, dq_ref, e_ref, e_f_ref = _naive_law(
+        plant, config, x, X_d, V_d, A_d, F_d, F_S_S, tau0_in, dq0_in,
+        np.asarray(config.posture_q),
+    )  # fmt: skip
+    assert np.linalg.norm(tau_ref) > 1.0 and np.linalg.norm(dq_ref) > 0.1
+    np.testing.assert_allclose(tau, tau_ref, rtol=1e-8, atol=1e-8)
+    np.testing.assert_allclose(dq, dq_ref, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(diag[:6], e_ref, atol=1e-12)
+    np.testing.assert_allclose(diag[6:12], e_f_ref, atol=1e-10)
