@@ -105,6 +105,7 @@ class IdentificationReport:
     svd_examples: list[dict]
     notes: list[str]
     poses: list[dict] = field(default_factory=list)
+    thesis_checks: list[dict] = field(default_factory=list)
 
     def to_dict(self) -> dict:
         def fam(f: Family) -> dict:
@@ -137,6 +138,7 @@ class IdentificationReport:
             },
             "svd_examples": self.svd_examples,
             "singular_named_poses": self.poses,
+            "thesis_checks": self.thesis_checks,
             "notes": self.notes,
         }
 
@@ -892,6 +894,111 @@ def completeness_check(ident: Identifier, conditions: list[Condition]):
 
 
 # --------------------------------------------------------------------------
+# The thesis's own statements, checked on the model
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ThesisStatement:
+    """A singular configuration as the thesis states it, with the number of
+    DoF it says are lost. Joints are numbered as in the thesis (1-based, in
+    the model's joint order; on the XR4000 q1, q2, q3 are the base).
+
+    Attributes:
+        text: the statement, in the thesis's terms.
+        source: where the thesis makes it.
+        fixed_deg: joint number → value [deg] that the statement fixes.
+        rank_drop: the number of lost DoF the thesis states.
+        tie: (i, j, offset_deg) for q_i = offset - q_j (e.g. s56 = 0).
+    """
+
+    text: str
+    source: str
+    fixed_deg: dict
+    rank_drop: int
+    tie: tuple | None = None
+
+
+THESIS_STATEMENTS = {
+    "puma560": [
+        ThesisStatement("elbow lock d4 c3 - a3 s3 = 0 at q3 = 92.68°",
+                        "eq. 4.2", {3: 92.6836}, 1),
+        ThesisStatement("wrist s5 = 0", "eq. 4.2", {5: 0.0}, 1),
+    ],
+    "pa10": [
+        ThesisStatement("elbow s4 = 0: translation along Z4", "Table 4.2",
+                        {4: 0.0}, 1),
+        ThesisStatement("s2 = s3 = s4 = 0: translation along Z4 and Y4",
+                        "Table 4.2", {2: 0.0, 3: 0.0, 4: 0.0}, 2),
+        ThesisStatement("internal s2 = 0 ∧ c3 = 0: translation along Z4",
+                        "§4.4.4, §4.6.7", {2: 0.0, 3: 90.0}, 1),
+        ThesisStatement("q2 … q5 = 0: translation along Z4, Y4 and rotation "
+                        "about X4, 3 DoF", "Table 4.2, §4.4.4, §4.6.7",
+                        {2: 0.0, 3: 0.0, 4: 0.0, 5: 0.0}, 3),
+        ThesisStatement("the arm and the wrist straightened (q2 … q6 = 0): 3 DoF",
+                        "Fig. 4.8", {2: 0.0, 3: 0.0, 4: 0.0, 5: 0.0, 6: 0.0}, 3),
+    ],
+    "puma7": [
+        ThesisStatement("s5 = 0 ∧ s6 = 0: coupled, missed by J_ω alone",
+                        "§4.5, §4.7", {5: 0.0, 6: 0.0}, 1),
+    ],
+    "puma560_xr4000": [
+        ThesisStatement("position q5 = -90° ∧ q5 + q6 = +2.68° (the sign the "
+                        "model's limits allow)", "§8.4", {5: -90.0, 6: 92.6836}, 1),
+        ThesisStatement("orientation s7 = s8 = s56 = 0", "§8.4",
+                        {7: 0.0, 8: 0.0}, 1, tie=(6, 5, 0.0)),
+    ],
+    "planar2r": [
+        ThesisStatement("outstretched q2 = 0", "§4.6.6, Fig. 5.1", {2: 0.0}, 1),
+    ],
+}  # fmt: skip
+
+
+def check_statements(
+    ident: Identifier,
+    statements: list[ThesisStatement],
+    *,
+    samples: int = 50,
+    tol: float = 1e-5,
+) -> list[dict]:
+    """The rank drop of the task J where each statement puts the arm, at
+    ``samples`` random values of the joints it leaves free (within the
+    limits): the generic drop (the smallest) and the largest seen.
+
+    ``tol`` is loose enough for the rounded 92.6836° of the elbow lock."""
+    rng = np.random.default_rng(11)
+    out = []
+    for st in statements:
+        drops = []
+        for _ in range(samples * 20):
+            q = rng.uniform(ident.lower, ident.upper)
+            for joint, deg in st.fixed_deg.items():
+                q[joint - 1] = np.radians(deg)
+            if st.tie is not None:
+                i, j, offset = st.tie
+                q[i - 1] = np.radians(offset) - q[j - 1]
+            if np.any(q < ident.lower) or np.any(q > ident.upper):
+                continue
+            drops.append(ident.rank_drop(q, tol=tol))
+            if len(drops) == samples:
+                break
+        if not drops:
+            found = None
+        else:
+            found = {"generic": min(drops), "max": max(drops), "samples": len(drops)}
+        out.append(
+            {
+                "statement": st.text,
+                "source": st.source,
+                "stated_rank_drop": st.rank_drop,
+                "found_rank_drop": found,
+                "agrees": found is not None and found["generic"] == st.rank_drop,
+            }
+        )
+    return out
+
+
+# --------------------------------------------------------------------------
 # SVD examples (§4.6.6) and the whole report
 # --------------------------------------------------------------------------
 
@@ -971,8 +1078,10 @@ def identify(robot: str, *, seed: int = 0) -> IdentificationReport:
                     "zero_rows": zero_rows,
                 }
             )
+    thesis_checks = check_statements(ident, THESIS_STATEMENTS.get(robot, []))
     return IdentificationReport(
         robot=robot,
+        thesis_checks=thesis_checks,
         poses=poses,
         joints=[j.name for j in ident.chain.joints],
         factors=factors,

@@ -98,6 +98,28 @@ def format_report(report, seconds: float | None = None) -> str:
         lines.append(f"  σ = {[round(v, 4) for v in s['sigma']]}")
         lines.append(f"  U = {s['U']}")
         lines.append(f"  V = {s['V']}")
+    if d["thesis_checks"]:
+        lines.append("")
+        lines.append(
+            "the thesis's statements, checked (rank drop of J at random values of "
+            "the other joints within the limits):"
+        )
+        for c in d["thesis_checks"]:
+            found = c["found_rank_drop"]
+            if found is None:
+                seen = "no configuration within the limits"
+            elif found["generic"] == found["max"]:
+                seen = f"found {found['generic']} (all {found['samples']} samples)"
+            else:
+                seen = (
+                    f"found {found['generic']} generically, up to {found['max']} "
+                    f"({found['samples']} samples)"
+                )
+            verdict = "agrees " if c["agrees"] else "DIFFERS"
+            lines.append(
+                f"  {verdict} {c['source']}: {c['statement']}: states "
+                f"{c['stated_rank_drop']}, {seen}"
+            )
     for note in d["notes"]:
         lines.append("")
         lines.append(f"note: {note}")

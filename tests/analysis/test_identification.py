@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from opspace.analysis.identification import (
+    THESIS_STATEMENTS,
     Identifier,
+    check_statements,
     completeness_check,
     find_conditions,
     identify,
@@ -176,6 +178,26 @@ def test_pa10_families_and_table_4_2(pa10, names, drop, lost):
     text = " | ".join(descriptions)
     for words in lost:
         assert words in text, text
+
+
+def test_thesis_statement_checks_of_the_pa10(pa10):
+    """The report's check of the thesis's own statements: every PA-10 one
+    holds on the model except Table 4.2's 3 DoF at q2..q5 = 0 (2 found), and
+    Fig. 4.8's straightened arm *and wrist* (q6 = 0 too) loses the 3."""
+    ident, _ = pa10
+    checks = check_statements(ident, THESIS_STATEMENTS["pa10"], samples=20)
+    found = {c["statement"][:12]: c for c in checks}
+    assert all(c["found_rank_drop"]["samples"] == 20 for c in checks)
+    differing = [c for c in checks if not c["agrees"]]
+    assert [c["statement"][:11] for c in differing] == ["q2 … q5 = 0"]
+    assert differing[0]["found_rank_drop"] == {"generic": 2, "max": 2, "samples": 20}
+    assert found["the arm and "]["found_rank_drop"]["generic"] == 3
+
+
+@pytest.mark.parametrize("robot", ["puma560", "puma7", "planar2r"])
+def test_thesis_statement_checks_agree_elsewhere(robot):
+    checks = check_statements(Identifier(robot), THESIS_STATEMENTS[robot], samples=10)
+    assert checks and all(c["agrees"] for c in checks), checks
 
 
 def test_pa10_elbow_alone_is_singular_but_s2_alone_is_not(pa10):
