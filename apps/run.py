@@ -1,7 +1,7 @@
 """``opspace run`` and ``opspace list``: run one scenario and report its figures.
 
-``opspace run NAME_OR_FILE [--scenario_text YAML] [--out DIR] [--meshcat]
-[--duration S] [--seed N]`` loads the scenario (any field can be overridden
+``opspace run NAME_OR_FILE [--scenario_text YAML] [--out DIR] [--meshcat
+[--wait]] [--duration S] [--seed N]`` loads the scenario (any field can be overridden
 with ``--scenario_text``), builds its diagram, simulates it with a progress
 bar, prints the metrics as a table and writes, in DIR (default
 ``runs/NAME``): ``metrics.json``, ``log.npz``, ``*.png`` plots and a
@@ -308,6 +308,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--meshcat", action="store_true", help="watch live in Meshcat (prints the URL)"
     )
+    parser.add_argument(
+        "--wait",
+        action="store_true",
+        help="with --meshcat: keep Meshcat open after the run (its animation "
+        "controls replay the run) until Ctrl-C",
+    )
     parser.add_argument("--duration", type=float, help="override the duration [s]")
     parser.add_argument("--seed", type=int, help="override the noise seed")
     parser.add_argument(
@@ -324,6 +330,8 @@ def main(args: argparse.Namespace) -> int:
         overrides.append(f"seed: {args.seed}")
     if overrides:
         scenario = apply_overrides(scenario, "\n".join(overrides), "--duration/--seed")
+    if args.wait and not args.meshcat:
+        raise ValueError("--wait keeps the live Meshcat open: it needs --meshcat")
     name = _name(args.scenario)
     out_dir = Path(args.out) if args.out else Path("runs") / name
     # Everything that can be wrong with the scenario fails in build_station,
@@ -337,7 +345,23 @@ def main(args: argparse.Namespace) -> int:
     print(format_metrics(result.metrics))
     replay = "" if args.no_replay else ", replay.html"
     print(f"wrote    {out_dir}/ (metrics.json, log.npz, *.png{replay})")
+    if args.wait:
+        _wait_for_ctrl_c(meshcat)
     return 0
+
+
+def _wait_for_ctrl_c(meshcat: Meshcat) -> None:
+    """Keeps the process, hence the Meshcat server, alive until Ctrl-C."""
+    print(
+        f"waiting  {meshcat.web_url()} stays open (Animations: play the run); "
+        "Ctrl-C to quit",
+        flush=True,
+    )
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        print()
 
 
 def _name(name_or_file: str) -> str:

@@ -56,6 +56,7 @@ def test_view_the_mobile_manipulator_with_explicit_q(capsys):
         (["view", "puma561", "--no-wait"], ["unknown robot 'puma561'"]),
         (["view", "puma560", "--q", "1", "2", "--no-wait"], ["--q needs 6 values"]),
         (["view", "puma560", "--pose", "qZ", "--no-wait"], ["no pose 'qZ'"]),
+        (["run", "free_motion", "--wait"], ["--wait", "needs --meshcat"]),
     ],
 )
 def test_bad_input_is_one_line_naming_it(args, words):
