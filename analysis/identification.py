@@ -177,6 +177,7 @@ class Identifier:
         # The wrist point is fixed in the last body: its offset in `tool`.
         self.p_TW = wrist.CalcPose(self.context, tool).translation()
         self.J_sym = self.chain.jacobian(self.spec.wrist_frame)
+        self._systems: dict = {}  # compiled condition sets for solve()
 
     # numeric helpers ---------------------------------------------------
     def J(self, q: np.ndarray, expressed_in=None) -> np.ndarray:
@@ -206,15 +207,18 @@ class Identifier:
         if not conditions:
             return [self.random_q() for _ in range(tries)]
         margin = 1e-6
+        key = tuple(c.key() for c in conditions)
+        if key not in self._systems:
+            self._systems[key] = self.chain.lambdify_system(
+                [c.expr for c in conditions]
+            )
+        residual, jacobian = self._systems[key]
         for _ in range(max(tries * 3, 24)):
             q0 = self.random_q()
-
-            def residual(q, cs=conditions):
-                return np.array([float(c.function(q)) for c in cs])
-
             result = least_squares(
                 residual,
                 q0,
+                jac=jacobian,
                 bounds=(self.lower + margin, self.upper - margin),
                 xtol=1e-15,
                 ftol=1e-15,

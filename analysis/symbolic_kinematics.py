@@ -210,6 +210,51 @@ class SymbolicChain:
 
         return evaluate
 
+    def lambdify_system(self, exprs):
+        """F(q) and its Jacobian dF/dq for a list of chain expressions, as
+        numpy functions of q (for a least-squares solve). The expressions are
+        polynomials in c_i, s_i (revolute) and q_i (prismatic); the chain rule
+        dc_i/dq_i = -s_i, ds_i/dq_i = c_i gives dF/dq exactly."""
+        symbols = self.symbols()
+        F = sp.Matrix([sp.sympify(e).subs(self.values) for e in exprs])
+        f = sp.lambdify(symbols, F, "numpy")
+        df = sp.lambdify(symbols, F.jacobian(symbols), "numpy")
+        n_q = max(j.index for j in self.joints) + 1
+        rev = np.array([j.index for j in self.joints if j.kind == "revolute"], int)
+        pri = np.array([j.index for j in self.joints if j.kind != "revolute"], int)
+        # Positions of c_i, s_i and q_i in `symbols`.
+        c_at, s_at, p_at, k = [], [], [], 0
+        for j in self.joints:
+            if j.kind == "revolute":
+                c_at.append(k)
+                s_at.append(k + 1)
+                k += 2
+            else:
+                p_at.append(k)
+                k += 1
+        c_at, s_at, p_at = np.array(c_at, int), np.array(s_at, int), np.array(p_at, int)
+        m = len(exprs)
+
+        def arguments(q):
+            a = np.empty(k)
+            a[c_at] = np.cos(q[rev])
+            a[s_at] = np.sin(q[rev])
+            a[p_at] = q[pri]
+            return a
+
+        def value(q):
+            return np.asarray(f(*arguments(q)), dtype=float).reshape(m)
+
+        def jacobian(q):
+            a = arguments(q)
+            dF = np.asarray(df(*a), dtype=float).reshape(m, k)
+            out = np.zeros((m, n_q))
+            out[:, rev] = -dF[:, c_at] * a[s_at] + dF[:, s_at] * a[c_at]
+            out[:, pri] = dF[:, p_at]
+            return out
+
+        return value, jacobian
+
     def pretty(self, expr) -> str:
         """An expression in the thesis's notation: c23 for cos(q2 + q3), etc."""
         return pretty_trig(expr, self.joints)
