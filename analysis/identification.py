@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import least_squares
 
 from opspace.analysis import task_space as ts
 from opspace.analysis.symbolic_kinematics import SymbolicChain, drop_unit_factors
@@ -77,7 +76,9 @@ class Family:
     directions: list[Direction]
     zero_rows: list[str]
     singularity_type: str | None = None
-    escape_fraction: float | None = None
+    escape_fraction: float | None = None  # the median over the samples
+    escape_range: tuple[float, float] | None = None  # (min, max) over them
+    type_samples: int = 0
     parent: str | None = None
     solutions: list[str] = field(default_factory=list)
 
@@ -115,6 +116,8 @@ class IdentificationReport:
                 "rank_drop": f.rank_drop,
                 "type": f.singularity_type,
                 "escape_fraction": f.escape_fraction,
+                "escape_fraction_range": f.escape_range,
+                "type_samples": f.type_samples,
                 "solutions": f.solutions,
                 "sample_q_deg": [round(v, 4) for v in f.sample_q_deg],
                 "zero_rows": f.zero_rows,
@@ -213,20 +216,11 @@ class Identifier:
                 [c.expr for c in conditions]
             )
         residual, jacobian = self._systems[key]
+        lower, upper = self.lower + margin, self.upper - margin
         for _ in range(max(tries * 3, 24)):
-            q0 = self.random_q()
-            result = least_squares(
-                residual,
-                q0,
-                jac=jacobian,
-                bounds=(self.lower + margin, self.upper - margin),
-                xtol=1e-15,
-                ftol=1e-15,
-                gtol=1e-15,
-                max_nfev=200,
-            )
-            if np.max(np.abs(result.fun)) < 1e-10:
-                out.append(result.x)
+            q, error = _newton(residual, jacobian, self.random_q(), lower, upper)
+            if error < 1e-10:
+                out.append(q)
                 if len(out) >= tries:
                     break
         return out
@@ -242,6 +236,29 @@ class Identifier:
         drops = [self.rank_drop(q) for q in samples]
         k = int(np.argmin(drops))
         return drops[k], samples[k]
+
+
+def _newton(residual, jacobian, q, lower, upper, iterations: int = 60):
+    """A zero of the (usually underdetermined) system F(q) = 0 within the
+    box [lower, upper], from q: minimum-norm Gauss-Newton steps
+    q ← q - J⁺ F, at most 0.5 long, projected on the box. Returns the last
+    q and max |F| there (≤ 1e-10 is a solution). A thirtieth of the cost of
+    scipy's bounded least squares, which spent most of its time on the
+    many condition sets that have no solution within the limits."""
+    error = np.inf
+    for _ in range(iterations):
+        F = residual(q)
+        error = float(np.max(np.abs(F)))
+        if error < 1e-13:
+            break
+        step = np.linalg.lstsq(jacobian(q), F, rcond=None)[0]
+        length = float(np.linalg.norm(step))
+        if length > 0.5:
+            step *= 0.5 / length
+        q = np.clip(q - step, lower, upper)
+    else:
+        error = float(np.max(np.abs(residual(q))))
+    return q, error
 
 
 # --------------------------------------------------------------------------
@@ -621,6 +638,23 @@ def singularity_type(ident: Identifier, q) -> tuple[str, float]:
     """
     fraction = escape_fraction(ident, q)
     return ("type 1" if fraction >= 0.5 else "type 2"), fraction
+
+
+def family_type(
+    ident: Identifier, conditions: list[Condition], q, samples: int = 6
+) -> tuple[str, float, tuple[float, float], int]:
+    """:func:`singularity_type` over a family: the escape fraction at ``q``
+    and at up to ``samples`` - 1 more solutions of the family within the
+    limits (one point can be unrepresentative: on a redundant arm the
+    fraction changes along a family). The type is the median's; also
+    returns the median, the (min, max) range and the number of points."""
+    points = [q] + [
+        x for x in ident.solve(conditions, tries=samples - 1) if ident.rank_drop(x) > 0
+    ]
+    fractions = np.array([escape_fraction(ident, x) for x in points])
+    median = float(np.median(fractions))
+    kind = "type 1" if median >= 0.5 else "type 2"
+    return kind, median, (float(fractions.min()), float(fractions.max())), len(points)
 
 
 # --------------------------------------------------------------------------
@@ -1031,7 +1065,12 @@ def identify(robot: str, *, seed: int = 0) -> IdentificationReport:
     families = []
     for conds, drop, q in families_raw:
         fam = _family(ident, conds, drop, q)
-        fam.singularity_type, fam.escape_fraction = singularity_type(ident, q)
+        (
+            fam.singularity_type,
+            fam.escape_fraction,
+            fam.escape_range,
+            fam.type_samples,
+        ) = family_type(ident, conds, q)
         fam.solutions = (
             _solutions_text(ident, conds[0]) if len(conds) == 1 else []
         ) or _fixed_joints(ident, conds)

@@ -37,9 +37,16 @@ def format_report(report, seconds: float | None = None) -> str:
     lines.append("families (minimal condition sets, and where the rank drops further):")
     for f in d["families"]:
         lines.append(f"  * {f['name']}")
+        low, high = f["escape_fraction_range"]
+        spread = (
+            f"; {low:.2f}-{high:.2f} over {f['type_samples']} points"
+            + (", the type changes along the family" if low < 0.5 <= high else "")
+            if f["type_samples"] > 1
+            else ""
+        )
         lines.append(
             f"      rank drop {f['rank_drop']}, {f['type']} "
-            f"(escape fraction {f['escape_fraction']:.2f})"
+            f"(escape fraction {f['escape_fraction']:.2f}{spread})"
         )
         if f["solutions"]:
             lines.append(f"      within the limits: {'; '.join(f['solutions'])}")
