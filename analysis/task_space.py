@@ -33,6 +33,7 @@ __all__ = [
     "SingularTaskError",
     "TaskSpaceDynamics",
     "coriolis_vector",
+    "cross",
     "drake_to_thesis",
     "dynamically_consistent_inverse",
     "gravity_vector",
@@ -303,6 +304,13 @@ def task_coriolis_centrifugal(
 def task_gravity(Jbar: np.ndarray, g: np.ndarray) -> np.ndarray:
     """p = J̄ᵀ g (eq. 2.5, with J⁻ᵀ → J̄ᵀ for redundant arms)."""
     return Jbar.T @ g
+
+
+def cross(a, b) -> np.ndarray:
+    """a × b of two 3-vectors; np.cross costs some 20 µs a call, this 1."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def skew(v) -> np.ndarray:

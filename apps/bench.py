@@ -4,7 +4,8 @@ Measured in one run, on this machine, so that the ratios compare like with
 like:
 
 * the cost of one ``OperationalSpaceController`` update (the whole tick: model
-  update, Λ, J̄, N, μ, p, the law and the velocity dual) for the 6-joint PUMA
+  update, Λ, J̄, μ, p, the law, the null-space projection and the velocity
+  dual) for the 6-joint PUMA
   and the 9-joint PUMA on the XR4000, at random states;
 * in the same run, the cost of Drake's C++ ``InverseDynamicsController`` (a
   joint-space computed-torque law: M(q) (kp e + kd ė) + C q̇ - τ_g) on the

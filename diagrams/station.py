@@ -35,6 +35,7 @@ from pydrake.multibody.plant import (
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import RandomSource, VectorLogSink
 
+from opspace.analysis import task_space as ts
 from opspace.analysis import trajectories as tr
 from opspace.diagrams.robots import add_robot, get_robot, make_robot_plant, pose_to_q
 from opspace.diagrams.scenario import Scenario, ScenarioError
@@ -132,7 +133,7 @@ class TrueContactWrench(LeafSystem):
             F = info.F_Ac_W()
             f = sign * F.translational()
             f_W += f
-            m_S_W += sign * F.rotational() + np.cross(surface.centroid() - p_WS, f)
+            m_S_W += sign * F.rotational() + ts.cross(surface.centroid() - p_WS, f)
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             # contact_force(): on body B, applied at the contact point, in W.
@@ -144,7 +145,7 @@ class TrueContactWrench(LeafSystem):
                 continue
             f = sign * info.contact_force()
             f_W += f
-            m_S_W += np.cross(info.contact_point() - p_WS, f)
+            m_S_W += ts.cross(info.contact_point() - p_WS, f)
         R_SW = X_WS.rotation().inverse()
         output.SetFromVector(np.concatenate([R_SW @ f_W, R_SW @ m_S_W]))
 

@@ -38,6 +38,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from opspace.analysis import task_space as ts
+
 
 @dataclass
 class ForceTorqueSensorConfig:
@@ -148,12 +150,12 @@ class ForceTorqueSensor(LeafSystem):
         f_S = R_SJc @ F_CJc_Jc.translational()
         m_Jc_S = R_SJc @ F_CJc_Jc.rotational()
         p_SJc_S = self._X_SJc.translation()
-        m_S = m_Jc_S + np.cross(p_SJc_S, f_S)  # moment about S's origin
+        m_S = m_Jc_S + ts.cross(p_SJc_S, f_S)  # moment about S's origin
         F_env = -np.concatenate([f_S, m_S])  # quasi-static balance, see above
         if self._config.compensate_tool_weight:
             X_WS = body_poses[self._body_index]
             f_g_S = X_WS.rotation().inverse() @ (self._mass * self._g_W)
-            F_env -= np.concatenate([f_g_S, np.cross(self._p_SScm, f_g_S)])
+            F_env -= np.concatenate([f_g_S, ts.cross(self._p_SScm, f_g_S)])
         return F_env
 
     def _reading(self, context) -> np.ndarray:

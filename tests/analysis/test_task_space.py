@@ -217,3 +217,11 @@ def test_augmented_jacobian_with_an_extra_column():
     np.testing.assert_allclose(
         Lambda @ J_aug @ np.linalg.solve(A_aug, J_aug.T), np.eye(2), atol=1e-12
     )
+
+
+def test_cross_is_the_cross_product():
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        a, b = rng.normal(size=3), rng.normal(size=3)
+        np.testing.assert_allclose(ts.cross(a, b), np.cross(a, b), atol=1e-15)
+        np.testing.assert_allclose(ts.cross(a, b), ts.skew(a) @ b, atol=1e-15)
