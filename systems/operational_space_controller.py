@@ -54,6 +54,7 @@ the condition number of Λ, a saturation flag and a flag that Λ had to be
 pseudo-inverted (exact singularity).
 """
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -382,19 +383,21 @@ class OperationalSpaceController(LeafSystem):
         saturated = 0.0
         if cfg.apply_effort_limits and (np.abs(tau) > self._effort_limit).any():
             saturated = 1.0
-            tau = np.clip(tau, -self._effort_limit, self._effort_limit)
+            tau = np.minimum(np.maximum(tau, -self._effort_limit), self._effort_limit)
         discrete_state.set_value(self._tau_index, tau)
         discrete_state.set_value(self._dq_index, result.dq)
         if self._k > 0:
             discrete_state.set_value(self._tau_v_index, result.tau_virtual)
         J_eff = result.J
-        sigma_min_sq = _dsyevd(J_eff @ J_eff.T, compute_v=0)[0][0]
-        spectrum = result.spectrum  # eigenvalues of Λ⁻¹
-        cond = spectrum[-1] / spectrum[0] if spectrum[0] > 0 else np.inf
+        sigma_min_sq = float(_dsyevd(J_eff @ J_eff.T, compute_v=0)[0][0])
+        low, high = float(result.spectrum[0]), float(result.spectrum[-1])  # of Λ⁻¹
         diagnostics = discrete_state.get_mutable_value(self._diag_index)
         diagnostics[:6] = e
         diagnostics[6:12] = e_f_T
-        diagnostics[12:] = (np.sqrt(max(sigma_min_sq, 0.0)), cond, saturated, singular)
+        diagnostics[12] = math.sqrt(max(sigma_min_sq, 0.0))
+        diagnostics[13] = high / low if low > 0.0 else math.inf
+        diagnostics[14] = saturated
+        diagnostics[15] = singular
 
 
 class _NoReduction:
