@@ -127,7 +127,8 @@ class ForceTorqueSensor(LeafSystem):
             period_sec=config.period, offset_sec=0.0, update=self._update
         )
         # At initialization the filter starts at the current reading (a
-        # sensor that has been on for a while), not at zero.
+        # sensor that has been on for a while), not at zero; see _initialize
+        # for a discrete plant, whose reaction port reads zero at t = 0.
         self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
 
     @property
@@ -153,10 +154,21 @@ class ForceTorqueSensor(LeafSystem):
         m_S = m_Jc_S + ts.cross(p_SJc_S, f_S)  # moment about S's origin
         F_env = -np.concatenate([f_S, m_S])  # quasi-static balance, see above
         if self._config.compensate_tool_weight:
-            X_WS = body_poses[self._body_index]
-            f_g_S = X_WS.rotation().inverse() @ (self._mass * self._g_W)
-            F_env -= np.concatenate([f_g_S, ts.cross(self._p_SScm, f_g_S)])
+            F_env -= self._weight_S(body_poses)
         return F_env
+
+    def _weight_S(self, body_poses) -> np.ndarray:
+        """The tool's weight as a wrench [f; m] at S in S."""
+        X_WS = body_poses[self._body_index]
+        f_g_S = X_WS.rotation().inverse() @ (self._mass * self._g_W)
+        return np.concatenate([f_g_S, ts.cross(self._p_SScm, f_g_S)])
+
+    def _unloaded_reading(self, body_poses) -> np.ndarray:
+        """F_env of the tool at rest and out of contact: zero when the weight
+        is compensated, the weight otherwise."""
+        if self._config.compensate_tool_weight:
+            return np.zeros(6)
+        return self._weight_S(body_poses)
 
     def _reading(self, context) -> np.ndarray:
         x = self.contact_wrench(context) + self._bias
@@ -165,8 +177,16 @@ class ForceTorqueSensor(LeafSystem):
         return x
 
     def _initialize(self, context, discrete_state) -> None:
+        reaction = self._reaction_port.Eval(context)[self._joint_index]
+        if not (reaction.translational().any() or reaction.rotational().any()):
+            # A discrete plant's sampled reaction port reads exactly zero
+            # until its first step: start from the unloaded reading instead
+            # of a tool that weighs nothing.
+            reading = self._unloaded_reading(self._poses_port.Eval(context))
+        else:
+            reading = self.contact_wrench(context)
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            self.contact_wrench(context) + self._bias
+            reading + self._bias
         )
 
     def _update(self, context, discrete_state) -> None:

@@ -127,3 +127,58 @@ def test_bad_configuration_names_the_field():
         ForceTorqueSensorConfig(cutoff_frequency=-1).validate()
     with pytest.raises(ValueError, match="sensor.noise_std"):
         ForceTorqueSensorConfig(noise_std=[-1, 0, 0, 0, 0, 0]).validate()
+
+
+@pytest.mark.parametrize("compensate", [True, False])
+def test_initial_reading_on_a_discrete_plant_is_the_unloaded_one(compensate):
+    """A discrete plant's sampled reaction port reads zero before its first
+    step; the filter must not start at 'a tool without weight' (-m g when
+    compensating), but at the reading of the tool at rest out of contact."""
+    from pydrake.systems.analysis import Simulator
+
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(MultibodyPlant(0.001))
+    add_robot(plant, "puma560")
+    plant.Finalize()
+    config = ForceTorqueSensorConfig(compensate_tool_weight=compensate)
+    sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
+    builder.Connect(
+        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
+    )
+    builder.Connect(
+        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
+    )
+    builder.ExportInput(plant.get_actuation_input_port(), "actuation")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    pc = plant.GetMyMutableContextFromRoot(context)
+    q = get_robot("puma560").pose(plant, "press")
+    plant.SetPositions(pc, q)
+    diagram.GetInputPort("actuation").FixValue(context, ts.gravity_vector(plant, pc))
+    joint = sensor._joint_index
+    assert (
+        not plant.get_reaction_forces_output_port()
+        .Eval(pc)[joint]
+        .translational()
+        .any()
+    )
+    simulator = Simulator(diagram, context)
+    simulator.Initialize()
+    y0 = sensor.GetOutputPort("wrench_measured").Eval(
+        sensor.GetMyContextFromRoot(context)
+    )
+    # The weight in S, independently: m g rotated into S, moment p_SScm × f.
+    body = plant.GetBodyByName("ft_sensor")
+    R_WS = body.EvalPoseInWorld(pc).rotation()
+    f_g_S = R_WS.inverse() @ (
+        body.default_mass() * plant.gravity_field().gravity_vector()
+    )
+    weight = np.concatenate([f_g_S, np.cross(body.default_com(), f_g_S)])
+    assert np.linalg.norm(weight[:3]) > 5.0
+    np.testing.assert_allclose(y0, 0.0 if compensate else weight, atol=1e-9)
+    # After a few steps held still, the reading stays there (no transient).
+    simulator.AdvanceTo(0.02)
+    y = sensor.GetOutputPort("wrench_measured").Eval(
+        sensor.GetMyContextFromRoot(context)
+    )
+    np.testing.assert_allclose(y, 0.0 if compensate else weight, atol=0.05)
