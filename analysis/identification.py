@@ -686,7 +686,12 @@ def _block(c: Condition) -> str:
     return "orientation" if c.block in ("orientation", "wrist") else c.block
 
 
-def find_families(ident: Identifier, conditions: list[Condition], max_size: int = 5):
+def find_families(
+    ident: Identifier,
+    conditions: list[Condition],
+    max_size: int = 5,
+    progress=None,
+):
     """Condition sets whose generic rank drop exceeds that of every proper
     subset: the families (minimal singular sets, and the sets where a family
     loses more rank, Table 4.2). Sets of three or more conditions are tried
@@ -708,6 +713,8 @@ def find_families(ident: Identifier, conditions: list[Condition], max_size: int 
                 one_block = len({_block(c) for c in subset}) == 1 and size <= 4
                 if not (extends or one_block):
                     continue
+            if progress is not None:
+                progress(f"families: {len(cache)} condition sets solved")
             drop, q = drop_of(subset)
             if not drop:
                 continue
@@ -1057,11 +1064,22 @@ def svd_at(ident: Identifier, q_deg, rows=None) -> dict:
     }
 
 
-def identify(robot: str, *, seed: int = 0) -> IdentificationReport:
-    """The chapter-4 report of ``robot`` (see the module docstring)."""
+def identify(robot: str, *, seed: int = 0, progress=None) -> IdentificationReport:
+    """The chapter-4 report of ``robot`` (see the module docstring).
+
+    ``progress``, if given, is called with a short text at each stage (the
+    redundant arms take a minute or two)."""
+
+    def say(text: str) -> None:
+        if progress is not None:
+            progress(text)
+
+    say("symbolic Jacobian")
     ident = Identifier(robot, seed=seed)
+    say("factors")
     conditions, factors = find_conditions(ident)
-    families_raw, drop_of = find_families(ident, conditions)
+    families_raw, drop_of = find_families(ident, conditions, progress=progress)
+    say("types and directions")
     families = []
     for conds, drop, q in families_raw:
         fam = _family(ident, conds, drop, q)
@@ -1082,12 +1100,14 @@ def identify(robot: str, *, seed: int = 0) -> IdentificationReport:
             {x.key() for x in f} < {x.key() for x in c} for f, _, _ in families_raw
         )
     ]
+    say("sub-families")
     subfamilies = []
     for conds, drop, q, parent in find_subfamilies(
         ident, conditions, minimal, drop_of, families_raw
     ):
         fam = _family(ident, conds, drop, q, parent=" ∧ ".join(c.text for c in parent))
         subfamilies.append(fam)
+    say("completeness check")
     completeness = completeness_check(ident, conditions)
     notes = []
     svd_examples = []
@@ -1121,6 +1141,7 @@ def identify(robot: str, *, seed: int = 0) -> IdentificationReport:
                     "zero_rows": zero_rows,
                 }
             )
+    say("the thesis's statements")
     thesis_checks = check_statements(ident, THESIS_STATEMENTS.get(robot, []))
     return IdentificationReport(
         robot=robot,

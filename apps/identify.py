@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 
 from opspace.analysis.identification import identify
@@ -133,6 +134,36 @@ def format_report(report, seconds: float | None = None) -> str:
     return "\n".join(lines)
 
 
+class _Progress:
+    """Stage and elapsed time on stderr: one overwritten line on a terminal,
+    a line per stage otherwise (the counters inside a stage only on a
+    terminal)."""
+
+    def __init__(self, start: float, stream=None):
+        self.start = start
+        self.stream = sys.stderr if stream is None else stream
+        self.tty = getattr(self.stream, "isatty", lambda: False)()
+        self.stage = None
+        self.last = 0.0
+
+    def __call__(self, text: str) -> None:
+        now = time.perf_counter()
+        stage = text.split(":")[0]
+        if self.tty:
+            if now - self.last < 0.2 and stage == self.stage:
+                return
+            self.stream.write(f"\r{now - self.start:6.1f} s  {text:<60}")
+        elif stage != self.stage:
+            self.stream.write(f"{now - self.start:6.1f} s  {stage}\n")
+        self.stage, self.last = stage, now
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.tty:
+            self.stream.write("\r" + " " * 70 + "\r")
+            self.stream.flush()
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("robot", help=f"one of: {', '.join(IDENTIFIABLE)}")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -145,7 +176,9 @@ def main(args: argparse.Namespace) -> int:
             f"identify knows {', '.join(IDENTIFIABLE)}, not '{args.robot}'"
         )
     start = time.perf_counter()
-    report = identify(args.robot)
+    progress = _Progress(start)
+    report = identify(args.robot, progress=progress)
+    progress.close()
     seconds = time.perf_counter() - start
     if args.json:
         print(
