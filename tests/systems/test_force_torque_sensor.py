@@ -14,12 +14,11 @@ from opspace.systems.force_torque_sensor import (
 )
 
 
-def _static_setup(config, F_env_T, q=None):
-    """The PUMA held still by τ = g - Jᵀ F while F acts on the pad at `tool`.
-
-    Returns the diagram, its context, the sensor and (R_ST, p_ST_S)."""
+def _sensor_diagram(config, time_step=0.0):
+    """The PUMA with the sensor wired to its reaction forces and body poses;
+    actuation and external forces exported. Returns (diagram, plant, sensor)."""
     builder = DiagramBuilder()
-    plant = builder.AddSystem(MultibodyPlant(0.0))  # continuous: reactions
+    plant = builder.AddSystem(MultibodyPlant(time_step))
     add_robot(plant, "puma560")
     plant.Finalize()
     sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
@@ -31,7 +30,14 @@ def _static_setup(config, F_env_T, q=None):
     )
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
     builder.ExportInput(plant.get_applied_spatial_force_input_port(), "external")
-    diagram = builder.Build()
+    return builder.Build(), plant, sensor
+
+
+def _static_setup(config, F_env_T, q=None):
+    """The PUMA held still by τ = g - Jᵀ F while F acts on the pad at `tool`.
+
+    Returns the diagram, its context, the sensor and (R_ST, p_ST_S)."""
+    diagram, plant, sensor = _sensor_diagram(config)  # continuous: reactions
     context = diagram.CreateDefaultContext()
     pc = plant.GetMyMutableContextFromRoot(context)
     q = get_robot("puma560").pose(plant, "press") if q is None else q
@@ -136,20 +142,8 @@ def test_initial_reading_on_a_discrete_plant_is_the_unloaded_one(compensate):
     compensating), but at the reading of the tool at rest out of contact."""
     from pydrake.systems.analysis import Simulator
 
-    builder = DiagramBuilder()
-    plant = builder.AddSystem(MultibodyPlant(0.001))
-    add_robot(plant, "puma560")
-    plant.Finalize()
     config = ForceTorqueSensorConfig(compensate_tool_weight=compensate)
-    sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
-    builder.Connect(
-        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
-    )
-    builder.Connect(
-        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
-    )
-    builder.ExportInput(plant.get_actuation_input_port(), "actuation")
-    diagram = builder.Build()
+    diagram, plant, sensor = _sensor_diagram(config, time_step=0.001)
     context = diagram.CreateDefaultContext()
     pc = plant.GetMyMutableContextFromRoot(context)
     q = get_robot("puma560").pose(plant, "press")
