@@ -737,8 +737,16 @@ def _prune(ident, families):
     with at least their rank drop: a set with fewer conditions, or one with
     as many that is a part of it (e.g. f ∧ s2 = 0, where f reduces to s4 c3 on
     s2 = 0, is the union of s2 ∧ s4 (inside s4 = 0) and s2 ∧ c3: it goes, and
-    s2 ∧ c3 stays). Of two equivalent sets the more simply written is kept."""
+    s2 ∧ c3 stays). Of two equivalent sets the more simply written is kept.
+
+    A set's solutions can have branches of different rank drop (puma7: the
+    arm straight up, drop 2, and a drop-1 branch of the same conditions);
+    a solution is covered by a simpler family of at least *its own* drop
+    (never more than the set's), so a set whose drop-2 points lie in a
+    simpler drop-2 family and whose drop-1 points lie in a drop-1 family
+    goes, whichever branch its first samples happened to fall on."""
     samples = [ident.solve(conds, tries=4) for conds, _, _ in families]
+    drops = [[ident.rank_drop(x) for x in points] for points in samples]
 
     def inside(points, conds):
         return all(max(abs(float(c.function(x))) for c in conds) < 1e-8 for x in points)
@@ -746,9 +754,9 @@ def _prune(ident, families):
     kept = []
     for i, (conds, drop, q) in enumerate(families):
 
-        def covers(j, i=i, conds=conds, drop=drop):
-            other, other_drop, _ = families[j]
-            if j == i or other_drop < drop or len(other) > len(conds):
+        def covers(j, i=i, conds=conds):
+            other = families[j][0]
+            if j == i or len(other) > len(conds):
                 return False
             if len(other) < len(conds):
                 return True
@@ -760,7 +768,11 @@ def _prune(ident, families):
 
         coverers = [j for j in range(len(families)) if covers(j)]
         covered = bool(samples[i]) and all(
-            any(inside([x], families[j][0]) for j in coverers) for x in samples[i]
+            any(
+                families[j][1] >= min(x_drop, drop) and inside([x], families[j][0])
+                for j in coverers
+            )
+            for x, x_drop in zip(samples[i], drops[i], strict=True)
         )
         if not covered:
             kept.append((conds, drop, q))

@@ -338,3 +338,28 @@ def test_pa10_jacobian_in_frame_4_is_eq_4_7_to_4_9(pa10):
             np.array(difference(ident.random_q()), dtype=float), 0.0, atol=1e-12
         )
     assert J4[:3, 4:] == sp.zeros(3, 3)  # the wrist point: J12 = 0 (eq. 4.10)
+
+
+def test_prune_drops_a_set_whose_branches_lie_in_simpler_families():
+    """puma7: A ∧ H ∧ P ∧ s5 = 0 (A, P elbow-type factors, H the head) has a
+    drop-2 branch (the arm straight up, inside A ∧ H ∧ E = 0, E = a4 s4 - d5 c4)
+    and a drop-1 branch (inside the head H = 0). Labelled drop 2 when its
+    first samples fell on the first branch, it must still go."""
+    from opspace.analysis.identification import _prune
+
+    ident = Identifier("puma7", seed=0)
+    conditions, _ = find_conditions(ident)
+    A = _by_text(conditions, "a3*s3 + a4*s34 - d5*c34")
+    H = _by_text(conditions, "a2*c2 + a3*c23 + a4*c234 + d5*s234")
+    P = _by_text(conditions, "a2*a4*s34 - a2*d5*c34 + a3*a4*s4 - a3*d5*c4")
+    E = _by_text(conditions, "a4*s4 - d5*c4")
+    s5 = _by_text(conditions, "s5")
+    candidate = [A, H, P, s5]
+    points = ident.solve(candidate, tries=16)
+    drops = {ident.rank_drop(x) for x in points}
+    assert drops == {1, 2}, drops  # both branches exist
+    straight_up = next(x for x in points if ident.rank_drop(x) == 2)
+    families = [([H], 1, None), ([A, H, E], 2, None), (candidate, 2, straight_up)]
+    kept = [[c.text for c in conds] for conds, _, _ in _prune(ident, families)]
+    assert [c.text for c in candidate] not in kept
+    assert [H.text] in kept and [A.text, H.text, E.text] in kept
