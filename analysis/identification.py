@@ -79,6 +79,7 @@ class Family:
     escape_fraction: float | None = None  # the median over the samples
     escape_range: tuple[float, float] | None = None  # (min, max) over them
     type_samples: int = 0
+    exit_share_range: tuple[float, float] | None = None  # see exit_share
     parent: str | None = None
     solutions: list[str] = field(default_factory=list)
 
@@ -118,6 +119,7 @@ class IdentificationReport:
                 "escape_fraction": f.escape_fraction,
                 "escape_fraction_range": f.escape_range,
                 "type_samples": f.type_samples,
+                "exit_share_range": f.exit_share_range,
                 "solutions": f.solutions,
                 "sample_q_deg": [round(v, 4) for v in f.sample_q_deg],
                 "zero_rows": f.zero_rows,
@@ -246,10 +248,17 @@ def _newton(residual, jacobian, q, lower, upper, iterations: int = 60):
     scipy's bounded least squares, which spent most of its time on the
     many condition sets that have no solution within the limits."""
     error = np.inf
-    for _ in range(iterations):
+    history = []
+    for k in range(iterations):
         F = residual(q)
         error = float(np.max(np.abs(F)))
         if error < 1e-13:
+            break
+        history.append(error)
+        # Stalled (a local minimum of |F|, no zero near): give up. Measured
+        # on pa10's ~10 000 starts: 5× fewer iterations, 4 of 1673
+        # successful starts lost (their sets are solved from other starts).
+        if k >= 10 and error > 1e-8 and error > 0.9 * history[k - 10]:
             break
         step = np.linalg.lstsq(jacobian(q), F, rcond=None)[0]
         length = float(np.linalg.norm(step))
@@ -640,21 +649,54 @@ def singularity_type(ident: Identifier, q) -> tuple[str, float]:
     return ("type 1" if fraction >= 0.5 else "type 2"), fraction
 
 
+def exit_share(ident: Identifier, conditions: list[Condition], q) -> float:
+    """How much a null motion can change the family's factors to first
+    order: max over the conditions s_i of |P ∇s_i| / |∇s_i|, P the projector
+    on the null space of the task J at q (J v = 0). Zero: every null motion
+    keeps s = 0 (the arm stays singular, only the lost direction moves: the
+    thesis's type 2, e.g. the PUMA wrist's q4/q6 self-motion); clearly
+    positive: some null motion leaves the singular set (type 1). Unit-free
+    (the s_i are functions of q alone), unlike :func:`escape_fraction`;
+    reported next to it, not used for the type."""
+    J = ident.task_J(q)
+    _, S, Vt = np.linalg.svd(J)
+    rank = int(np.sum(S > 1e-7 * max(S[0], 1.0)))
+    null = Vt[rank:]
+    key = tuple(c.key() for c in conditions)
+    if key not in ident._systems:
+        ident._systems[key] = ident.chain.lambdify_system([c.expr for c in conditions])
+    gradients = ident._systems[key][1](q)
+    shares = [
+        float(np.linalg.norm(null @ g) / np.linalg.norm(g))
+        for g in gradients
+        if np.linalg.norm(g) > 1e-12
+    ]
+    return max(shares, default=0.0)
+
+
 def family_type(
     ident: Identifier, conditions: list[Condition], q, samples: int = 6
-) -> tuple[str, float, tuple[float, float], int]:
+) -> tuple[str, float, tuple[float, float], int, tuple[float, float]]:
     """:func:`singularity_type` over a family: the escape fraction at ``q``
     and at up to ``samples`` - 1 more solutions of the family within the
     limits (one point can be unrepresentative: on a redundant arm the
     fraction changes along a family). The type is the median's; also
-    returns the median, the (min, max) range and the number of points."""
+    returns the median, the (min, max) range, the number of points and the
+    (min, max) of :func:`exit_share` at the same points."""
     points = [q] + [
         x for x in ident.solve(conditions, tries=samples - 1) if ident.rank_drop(x) > 0
     ]
     fractions = np.array([escape_fraction(ident, x) for x in points])
+    shares = np.array([exit_share(ident, conditions, x) for x in points])
     median = float(np.median(fractions))
     kind = "type 1" if median >= 0.5 else "type 2"
-    return kind, median, (float(fractions.min()), float(fractions.max())), len(points)
+    return (
+        kind,
+        median,
+        (float(fractions.min()), float(fractions.max())),
+        len(points),
+        (float(shares.min()), float(shares.max())),
+    )
 
 
 # --------------------------------------------------------------------------
@@ -1100,6 +1142,7 @@ def identify(robot: str, *, seed: int = 0, progress=None) -> IdentificationRepor
             fam.escape_fraction,
             fam.escape_range,
             fam.type_samples,
+            fam.exit_share_range,
         ) = family_type(ident, conds, q)
         fam.solutions = (
             _solutions_text(ident, conds[0]) if len(conds) == 1 else []

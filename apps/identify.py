@@ -49,6 +49,12 @@ def format_report(report, seconds: float | None = None) -> str:
             f"      rank drop {f['rank_drop']}, {f['type']} "
             f"(escape fraction {f['escape_fraction']:.2f}{spread})"
         )
+        if f["exit_share_range"] is not None:
+            low, high = f["exit_share_range"]
+            lines.append(
+                f"      share of ∇s a null motion can change: {low:.2f}-{high:.2f}"
+                + (" (null motion keeps s = 0)" if high < 1e-6 else "")
+            )
         if f["solutions"]:
             lines.append(f"      within the limits: {'; '.join(f['solutions'])}")
         lines.append(

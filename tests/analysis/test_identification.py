@@ -133,6 +133,28 @@ def test_planar_two_link_svd_of_eq_4_24_and_4_25():
         )
 
 
+def test_exit_share_planar_closed_form_and_puma_wrist_zero():
+    """Planar arm at q2 = 0: J = [[-L s1, -l2 s1], [L c1, l2 c1]], L = l1 + l2,
+    null vector ∝ (l2, -L), ∇s2 = (0, 1): share L / √(L² + l2²), with the
+    lengths behind σ1 = √(L² + l2²) = 8.5440 (l1 = 5, l2 = 3). PUMA wrist: the
+    null motion is joint 4 against joint 6, which keeps s5 = 0: share 0."""
+    from opspace.analysis.identification import exit_share
+
+    planar = Identifier("planar2r")
+    (s2,) = find_conditions(planar)[0]
+    for q1 in (0.0, 0.7, 2.6):
+        share = exit_share(planar, [s2], np.array([q1, 0.0]))
+        assert share == pytest.approx(8.0 / np.sqrt(73.0), abs=1e-9)
+    puma = Identifier("puma560", seed=4)
+    conditions, _ = find_conditions(puma)
+    s5 = _by_text(conditions, "s5")
+    elbow = _by_text(conditions, "a3*s3 - d4*c3")
+    for q in puma.solve([s5], tries=4):
+        assert exit_share(puma, [s5], q) < 1e-9
+    for q in puma.solve([elbow], tries=4):
+        assert exit_share(puma, [elbow], q) > 0.3
+
+
 # --------------------------------------------------------------------------
 # Mitsubishi PA-10 (§4.4.3, Table 4.1, Table 4.2)
 # --------------------------------------------------------------------------
