@@ -104,7 +104,13 @@ class SurfaceConfig:
     compliant: bool = False
     hydroelastic_modulus: float = 1.0e7  # [Pa], when compliant
     friction: float = 0.3  # [-] Coulomb coefficient (static = dynamic)
-    hunt_crossley_dissipation: float = 5.0  # [s/m]
+    # Contact dissipation. Which one acts depends on the plant's
+    # discrete_contact_approximation: "sap" (the default) uses the linear
+    # model's relaxation time, "lagged", "similar" and "tamsi" Hunt & Crossley
+    # (Drake issue #17087, PR #21294). 0.1 s is Drake's own default for
+    # hydroelastic contact under SAP.
+    relaxation_time: float = 0.1  # [s], sap
+    hunt_crossley_dissipation: float = 5.0  # [s/m], lagged / similar / tamsi
 
 
 @dataclass
@@ -221,7 +227,8 @@ class Scenario:
                 f"environment.surfaces[{i}].hydroelastic_modulus",
                 s.hydroelastic_modulus,
             )
-            _nonnegative(f"environment.surfaces[{i}].friction", s.friction)
+            for name in ("friction", "relaxation_time", "hunt_crossley_dissipation"):
+                _nonnegative(f"environment.surfaces[{i}].{name}", getattr(s, name))
         _nonnegative("metrics.settle_time", self.metrics.settle_time)
         _positive("metrics.force_band", self.metrics.force_band)
 

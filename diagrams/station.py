@@ -236,6 +236,7 @@ def add_surfaces(scenario: Scenario, plant, p_WT0: np.ndarray) -> list:
             friction=CoulombFriction(s.friction, s.friction),
             properties=props,
         )
+        props.AddProperty("material", "relaxation_time", s.relaxation_time)
         world = plant.world_body()
         plant.RegisterCollisionGeometry(world, X_WB, shape, s.name, props)
         plant.RegisterVisualGeometry(

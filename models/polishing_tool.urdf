@@ -51,6 +51,7 @@
         <drake:hydroelastic_modulus value="5.0e5"/>
         <drake:mesh_resolution_hint value="0.015"/>
         <drake:hunt_crossley_dissipation value="5.0"/>
+        <drake:relaxation_time value="0.1"/>
         <drake:mu_dynamic value="0.3"/>
         <drake:mu_static value="0.3"/>
       </drake:proximity_properties>

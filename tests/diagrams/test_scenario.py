@@ -40,6 +40,10 @@ def test_overrides_change_only_what_they_name():
             "unknown key 'environment.surfaces[0].sise'",
         ),
         ("plant: {time_stepp: 0.001}", "unknown key 'plant.time_stepp'"),
+        (
+            "environment: {surfaces: [{relaxation_time: -1}]}",
+            "environment.surfaces[0].relaxation_time",
+        ),
         ("controller: {force_kp: -0.1}", "controller.force_kp must be ≥ 0"),
         ("controller: {natural_frequency: -45}", "controller.natural_frequency"),
         ("trajectory: {kind: spiral}", "trajectory.kind"),
@@ -64,3 +68,29 @@ def test_unknown_frame_fails_at_build_time_naming_it():
 def test_unknown_scenario_name():
     with pytest.raises(ScenarioError, match="no scenario 'free_motoin'"):
         load_scenario("free_motoin")
+
+
+def test_surface_dissipation_reaches_the_geometry():
+    """Both dissipation parameters of a surface land in its proximity
+    properties (SAP reads the relaxation time, the other approximations
+    Hunt & Crossley), and the pad carries its own."""
+    from opspace.diagrams.station import build_station
+
+    scenario = load_scenario(
+        "force_steps_fixed_base",
+        "environment: {surfaces: [{name: plate, size: [0.4, 0.4, 0.05], "
+        "relaxation_time: 0.03, hunt_crossley_dissipation: 7.0}]}",
+    )
+    station = build_station(scenario)
+    inspector = station.scene_graph.model_inspector()
+    found = {}
+    for geometry_id in inspector.GetAllGeometryIds():
+        props = inspector.GetProximityProperties(geometry_id)
+        if props is not None and props.HasProperty("material", "relaxation_time"):
+            found[inspector.GetName(geometry_id)] = (
+                props.GetProperty("material", "relaxation_time"),
+                props.GetProperty("material", "hunt_crossley_dissipation"),
+            )
+    assert found.get("plate") == (0.03, 7.0), found
+    pads = [v for k, v in found.items() if k != "plate"]
+    assert pads == [(0.1, 5.0)], found
