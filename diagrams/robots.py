@@ -212,7 +212,7 @@ ROBOTS: dict[str, RobotSpec] = {
                 "singular": (0.0, 0.0),
                 "singular150": (150.0, 0.0),
             },
-            camera=((3.0, -6.0, 7.0), (2.5, 2.5, 0.0)),
+            camera=((0.0, -7.0, 13.0), (0.0, 0.5, 0.0)),
             triad_length=0.8,
             dh_parameters={"l1": 5.0, "l2": 3.0},
             task_rows=(0, 1),

@@ -19,4 +19,5 @@ shot() {  # name robot [view args...]
 shot puma560_home puma560 --pose home
 shot puma560_qA puma560 --pose qA
 shot puma560_xr4000_home puma560_xr4000 --pose home
+shot planar2r_singular150 planar2r --pose singular150
 rm -rf "$tmp"
