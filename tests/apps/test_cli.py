@@ -94,3 +94,21 @@ def test_view_with_sliders_runs_until_its_timeout(capsys):
     assert result.q.shape == (6,)
     # the sliders round to their step of 1e-4 rad
     np.testing.assert_allclose(np.rad2deg(result.q[2]), 135.0, atol=0.006)
+
+
+@pytest.mark.parametrize("robot", ["puma560", "planar2r"])
+def test_the_report_in_docs_is_the_current_one(robot):
+    """docs/reports/identify_ROBOT.txt is what `opspace identify` prints now
+    (but for the timing in its first line)."""
+    from pathlib import Path
+
+    from opspace.analysis.identification import identify
+    from opspace.apps.identify import format_report
+
+    path = Path(__file__).resolve().parents[2] / "docs" / "reports"
+    saved = (path / f"identify_{robot}.txt").read_text().splitlines()
+    current = format_report(identify(robot)).splitlines()
+    assert saved[0].split("  [")[0] == current[0]
+    assert saved[1:] == current[1:], (
+        f"regenerate: opspace identify {robot} > docs/reports/identify_{robot}.txt"
+    )
