@@ -17,7 +17,15 @@ import time
 from opspace.analysis.identification import identify
 from opspace.diagrams.robots import get_robot
 
-IDENTIFIABLE = ("puma560", "pa10", "puma7", "puma560_xr4000", "planar2r")
+IDENTIFIABLE = (
+    "puma560",
+    "pa10",
+    "puma7",
+    "puma560_xr4000",
+    "planar2r",
+    "planar3r",
+    "planar_rpr",
+)
 
 
 def format_report(report, seconds: float | None = None) -> str:
@@ -36,6 +44,10 @@ def format_report(report, seconds: float | None = None) -> str:
         )
     lines.append("")
     lines.append("families (minimal condition sets, and where the rank drops further):")
+    if not d["families"]:
+        lines.append(
+            "  none: no set of factors vanishes together within the joint limits"
+        )
     for f in d["families"]:
         lines.append(f"  * {f['name']}")
         low, high = f["escape_fraction_range"]

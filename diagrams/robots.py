@@ -225,9 +225,12 @@ ROBOTS: dict[str, RobotSpec] = {
             operational_frame="tip",
             wrist_frame="tip",
             frames=("link1", "link2", "link3", "tip"),
-            poses={"home": (20.0, -30.0, 40.0)},
+            poses={"home": (20.0, -30.0, 40.0), "outstretched": (0.0, 0.0, 0.0)},
             camera=((1.0, -1.5, 2.5), (0.8, 0.6, 0.0)),
             triad_length=0.2,
+            dh_parameters={"l1": 1.0, "l2": 0.8, "l3": 0.5},
+            task_rows=(0, 1),  # the 2D position task of Fig. 2.5: redundant
+            dh_frames=("link0", "link1", "link2", "link3"),
         ),
         RobotSpec(
             name="planar_rpr",
@@ -239,6 +242,9 @@ ROBOTS: dict[str, RobotSpec] = {
             poses={"home": (30.0, 0.0, 45.0)},
             camera=((1.0, -1.5, 2.5), (0.6, 0.7, 0.0)),
             triad_length=0.2,
+            dh_parameters={"l1": 1.0, "l2": 0.8},
+            task_rows=(0, 1),  # the 2D position task of §7.3.2: redundant
+            dh_frames=("link0", "link1", "link2"),
         ),
     )
 }

@@ -133,6 +133,27 @@ def test_planar_two_link_svd_of_eq_4_24_and_4_25():
         )
 
 
+def test_redundant_planar_arms():
+    """R-R-R on a 2D task (Fig. 2.5): singular only with all links in line,
+    s2 = s3 = 0 (the minors' common zeros); R-P-R (§7.3.2): every 2×2 minor
+    vanishes only where l1 + q2 = 0 and c3 = 0, outside the slider's range
+    [-0.5, 0.5] m, so no family within the limits. Checked against σ_min
+    of J over a uniform sample too."""
+    rrr = identify("planar3r")
+    assert [(f.name, f.rank_drop) for f in rrr.families] == [
+        ("l2*s2 + l3*s23 = 0 ∧ s3 = 0", 1)
+    ]
+    assert all(abs(v) < 1e-6 for v in rrr.families[0].sample_q_deg[1:])
+    rpr = identify("planar_rpr")
+    assert rpr.families == []
+    ident = Identifier("planar_rpr", seed=9)
+    sigma_min = min(
+        np.linalg.svd(ident.task_J(ident.random_q()), compute_uv=False)[-1]
+        for _ in range(2000)
+    )
+    assert sigma_min > 0.2  # 0.37 with this seed; the R-R-R arm gets to 0.01
+
+
 def test_exit_share_planar_closed_form_and_puma_wrist_zero():
     """Planar arm at q2 = 0: J = [[-L s1, -l2 s1], [L c1, l2 c1]], L = l1 + l2,
     null vector ∝ (l2, -L), ∇s2 = (0, 1): share L / √(L² + l2²), with the
