@@ -112,6 +112,11 @@ class TrueContactWrench(LeafSystem):
 
     def _calc(self, context, output):
         results = self._contacts.Eval(context)
+        if not (
+            results.num_hydroelastic_contacts() or results.num_point_pair_contacts()
+        ):
+            output.SetFromVector(np.zeros(6))  # free motion: skip the geometry
+            return
         X_WS = self._poses.Eval(context)[int(self._body.index())]
         inspector = self._query.Eval(context).inspector()
         f_W = np.zeros(3)

@@ -31,6 +31,9 @@ class TaskTrajectory(LeafSystem):
     def __init__(self, trajectory):
         super().__init__()
         self._trajectory = trajectory
+        # The three outputs are one sample of a function of time alone:
+        # evaluate it once per time (whatever the context).
+        self._last = (None, None)
         self.DeclareAbstractOutputPort(
             "X_WT_desired",
             lambda: AbstractValue.Make(RigidTransform()),
@@ -43,11 +46,17 @@ class TaskTrajectory(LeafSystem):
     def trajectory(self):
         return self._trajectory
 
+    def _sample(self, context):
+        t = context.get_time()
+        if self._last[0] != t:
+            self._last = (t, self._trajectory.evaluate(t))
+        return self._last[1]
+
     def _calc_pose(self, context, output) -> None:
-        output.set_value(self._trajectory.evaluate(context.get_time()).X_WT)
+        output.set_value(self._sample(context).X_WT)
 
     def _calc_velocity(self, context, output) -> None:
-        output.SetFromVector(self._trajectory.evaluate(context.get_time()).V_WT_W)
+        output.SetFromVector(self._sample(context).V_WT_W)
 
     def _calc_acceleration(self, context, output) -> None:
-        output.SetFromVector(self._trajectory.evaluate(context.get_time()).A_WT_W)
+        output.SetFromVector(self._sample(context).A_WT_W)
