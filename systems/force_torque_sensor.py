@@ -106,6 +106,8 @@ class ForceTorqueSensor(LeafSystem):
         # X_SJc: the joint's child frame in the sensor (body) frame.
         context = plant.CreateDefaultContext()
         self._X_SJc = joints[0].frame_on_child().CalcPose(context, body.body_frame())
+        self._R_SJc = self._X_SJc.rotation().matrix()
+        self._p_SJc_S = self._X_SJc.translation()
         self._mass = body.default_mass()
         self._p_SScm = body.default_com()
         self._g_W = plant.gravity_field().gravity_vector()
@@ -147,11 +149,10 @@ class ForceTorqueSensor(LeafSystem):
         poses (for loggers that want the truth the sensor sees)."""
         F_CJc_Jc = reaction_forces[self._joint_index]
         # Re-express in S and shift from Jc's origin to S's origin.
-        R_SJc = self._X_SJc.rotation()
+        R_SJc = self._R_SJc
         f_S = R_SJc @ F_CJc_Jc.translational()
         m_Jc_S = R_SJc @ F_CJc_Jc.rotational()
-        p_SJc_S = self._X_SJc.translation()
-        m_S = m_Jc_S + ts.cross(p_SJc_S, f_S)  # moment about S's origin
+        m_S = m_Jc_S + ts.cross(self._p_SJc_S, f_S)  # moment about S's origin
         F_env = -np.concatenate([f_S, m_S])  # quasi-static balance, see above
         if self._config.compensate_tool_weight:
             F_env -= self._weight_S(body_poses)
@@ -159,8 +160,8 @@ class ForceTorqueSensor(LeafSystem):
 
     def _weight_S(self, body_poses) -> np.ndarray:
         """The tool's weight as a wrench [f; m] at S in S."""
-        X_WS = body_poses[self._body_index]
-        f_g_S = X_WS.rotation().inverse() @ (self._mass * self._g_W)
+        R_WS = body_poses[self._body_index].rotation().matrix()
+        f_g_S = R_WS.T @ (self._mass * self._g_W)
         return np.concatenate([f_g_S, ts.cross(self._p_SScm, f_g_S)])
 
     def _unloaded_reading(self, body_poses) -> np.ndarray:
