@@ -7,7 +7,9 @@ bar, prints the metrics as a table and writes, in DIR (default
 ``runs/NAME``): ``metrics.json``, ``log.npz``, ``*.png`` plots and a
 self-contained Meshcat replay ``replay.html``. A bad scenario stops before
 anything is written. Ctrl-C stops the simulation early: what ran is still
-written, with ``"partial": true``.
+written, with ``"partial": true``. So does a run that Drake stops (NaN in
+an input port, a failed contact solve): ``"stopped"`` says when and why,
+and the command exits with status 1.
 """
 
 from __future__ import annotations
@@ -105,6 +107,13 @@ def simulate(
                 progress.update(context.get_time())
     except KeyboardInterrupt:
         partial = True
+    except RuntimeError as error:
+        # Drake stops a diverging run itself (NaN in an input port, a contact
+        # solver that fails): keep what ran and say why.
+        partial = True
+        lines = str(error).strip().splitlines()
+        message = lines[0].rstrip(".") if lines else type(error).__name__
+        station.stopped = f"at t = {context.get_time():.4f} s: {message}"
     finally:
         if progress is not None:
             progress.close()
@@ -220,6 +229,7 @@ def compute_metrics(
     metrics["real_time_factor"] = simulated / wall if wall > 0 else None
     metrics["saturated_fraction"] = float(np.mean(logs["diagnostics"][14] > 0))
     metrics["partial"] = partial
+    metrics["stopped"] = station.stopped
     return metrics, series
 
 
@@ -345,9 +355,15 @@ def main(args: argparse.Namespace) -> int:
     print(format_metrics(result.metrics))
     replay = "" if args.no_replay else ", replay.html"
     print(f"wrote    {out_dir}/ (metrics.json, log.npz, *.png{replay})")
+    if result.metrics["stopped"] is not None:
+        print(
+            f"opspace run: the simulation stopped {result.metrics['stopped']}; "
+            f"what ran is written to {out_dir}/",
+            file=sys.stderr,
+        )
     if args.wait:
         _wait_for_ctrl_c(meshcat)
-    return 0
+    return 1 if result.metrics["stopped"] is not None else 0
 
 
 def _wait_for_ctrl_c(meshcat: Meshcat) -> None:

@@ -115,3 +115,29 @@ def test_seed_makes_the_noise_repeatable(tmp_path):
     first, again, other = measured(1), measured(1), measured(2)
     np.testing.assert_array_equal(first, again)
     assert np.abs(first - other).max() > 1e-3
+
+
+def test_a_run_that_drake_stops_keeps_what_ran(tmp_path, monkeypatch):
+    """A controller that starts commanding NaN after 20 ticks: Drake refuses
+    the actuation and stops; the run keeps the first 20 ms, marks itself
+    partial, says when and why, and the command exits with 1."""
+    import opspace.systems.operational_space_controller as osc
+    from opspace.apps import run as run_app
+    from opspace.diagrams.scenario import load_scenario
+
+    original, calls = osc.compute_osf, [0]
+
+    def nan_after_20_ticks(*args, **kwargs):
+        result = original(*args, **kwargs)
+        calls[0] += 1
+        if calls[0] > 20:
+            result.tau[:] = np.nan
+        return result
+
+    monkeypatch.setattr(osc, "compute_osf", nan_after_20_ticks)
+    scenario = load_scenario("free_motion", "duration: 0.5")
+    result = run_app.run(scenario, "nan", tmp_path, record=False, progress=False)
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["partial"] and "NaN in the actuation" in metrics["stopped"]
+    assert 0.015 <= metrics["simulated_time_s"] <= 0.03
+    assert result.metrics["stopped"].startswith("at t = 0.02")
