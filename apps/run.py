@@ -260,7 +260,9 @@ def run(
     metrics, series = compute_metrics(scenario, station, logs, wall, partial)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+        (out_dir / "metrics.json").write_text(
+            json.dumps(_strict_json(metrics), indent=2, allow_nan=False) + "\n"
+        )
         np.savez_compressed(
             out_dir / "log.npz",
             **logs,
@@ -271,6 +273,18 @@ def run(
         if record and meshcat is not None:
             (out_dir / "replay.html").write_text(meshcat.StaticHtml())
     return RunResult(metrics=metrics, out_dir=out_dir, station=station, logs=logs)
+
+
+def _strict_json(value):
+    """NaN and ±inf (a run that stopped, a metric with no data) as null, so
+    that metrics.json is JSON for any reader, not only Python's."""
+    if isinstance(value, dict):
+        return {k: _strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_strict_json(v) for v in value]
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
 
 
 def write_plots(scenario, station, name, out_dir, logs, series) -> None:

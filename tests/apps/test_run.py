@@ -141,3 +141,9 @@ def test_a_run_that_drake_stops_keeps_what_ran(tmp_path, monkeypatch):
     assert metrics["partial"] and "NaN in the actuation" in metrics["stopped"]
     assert 0.015 <= metrics["simulated_time_s"] <= 0.03
     assert result.metrics["stopped"].startswith("at t = 0.02")
+    # Strict JSON: the NaN-torque metrics are null, not NaN.
+    json.loads(
+        (tmp_path / "metrics.json").read_text(),
+        parse_constant=lambda c: pytest.fail(f"{c} in metrics.json"),
+    )
+    assert metrics["torque_jump_max_Nm"] is None
