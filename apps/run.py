@@ -1,11 +1,12 @@
 """``opspace run`` and ``opspace list``: run one scenario and report its figures.
 
 ``opspace run NAME_OR_FILE [--scenario_text YAML] [--out DIR] [--meshcat
-[--wait]] [--duration S] [--seed N]`` loads the scenario (any field can be overridden
-with ``--scenario_text``), builds its diagram, simulates it with a progress
-bar, prints the metrics as a table and writes, in DIR (default
-``runs/NAME``): ``metrics.json``, ``log.npz``, ``*.png`` plots and a
-self-contained Meshcat replay ``replay.html``. A bad scenario stops before
+[--wait]] [--duration S] [--seed N] [--print-scenario]`` loads the scenario
+(any field can be overridden with ``--scenario_text``), builds its
+diagram, simulates it with a progress bar, prints the metrics as a table
+and writes, in DIR (default ``runs/NAME``): ``metrics.json``,
+``log.npz``, ``*.png`` plots and a self-contained Meshcat replay
+``replay.html``. A bad scenario stops before
 anything is written. Ctrl-C stops the simulation early: what ran is still
 written, with ``"partial": true``. So does a run that Drake stops (NaN in
 an input port, a failed contact solve): ``"stopped"`` says when and why,
@@ -23,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomGenerator
+from pydrake.common.yaml import yaml_dump_typed
 from pydrake.geometry import Meshcat
 from pydrake.systems.analysis import Simulator
 
@@ -343,6 +345,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-replay", action="store_true", help="skip the Meshcat recording (faster)"
     )
+    parser.add_argument(
+        "--print-scenario",
+        action="store_true",
+        help="print the scenario with every key (after the overrides) as YAML "
+        "and stop: a starting point for a scenario file",
+    )
 
 
 def main(args: argparse.Namespace) -> int:
@@ -354,6 +362,9 @@ def main(args: argparse.Namespace) -> int:
         overrides.append(f"seed: {args.seed}")
     if overrides:
         scenario = apply_overrides(scenario, "\n".join(overrides), "--duration/--seed")
+    if args.print_scenario:
+        print(yaml_dump_typed(scenario), end="")
+        return 0
     if args.wait and not args.meshcat:
         raise ValueError("--wait keeps the live Meshcat open: it needs --meshcat")
     name = _name(args.scenario)

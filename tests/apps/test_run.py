@@ -147,3 +147,28 @@ def test_a_run_that_drake_stops_keeps_what_ran(tmp_path, monkeypatch):
         parse_constant=lambda c: pytest.fail(f"{c} in metrics.json"),
     )
     assert metrics["torque_jump_max_Nm"] is None
+
+
+def test_print_scenario_round_trips_as_a_scenario_file(tmp_path, capsys):
+    """`--print-scenario` prints every key after the overrides; saved as a
+    file, it loads back to the same scenario."""
+    from pydrake.common.yaml import yaml_dump_typed
+
+    from opspace.apps.cli import main
+    from opspace.diagrams.scenario import load_scenario
+
+    override = "controller: {force_kp: 0.2}"
+    assert main(
+        ["run", "force_steps_fixed_base", "--scenario_text", override,
+         "--seed", "4", "--print-scenario", "--out", str(tmp_path / "never")]
+    ) == 0  # fmt: skip
+    text = capsys.readouterr().out
+    assert "relaxation_time: 0.1" in text and "force_kp: 0.2" in text
+    assert not (tmp_path / "never").exists()
+    path = tmp_path / "mine.scenario.yaml"
+    path.write_text(text)
+    expected = load_scenario("force_steps_fixed_base", override + "\nseed: 4")
+    loaded = load_scenario(str(path))
+    assert loaded.controller.force_kp == 0.2 and loaded.seed == 4
+    # (MultibodyPlantConfig compares by identity: compare the dumps.)
+    assert yaml_dump_typed(loaded) == yaml_dump_typed(expected) == text
