@@ -1009,6 +1009,12 @@ class ThesisStatement:
         fixed_deg: joint number → value [deg] that the statement fixes.
         rank_drop: the number of lost DoF the thesis states.
         tie: (i, j, offset_deg) for q_i = offset - q_j (e.g. s56 = 0).
+        directions: the lost directions it names, each (kind, axis, frame):
+            kind "translation" or "rotation" (that axis of that model frame
+            is a lost direction), "rotation part" (a lost direction turns
+            about that axis, coupled with some translation: the PUMA wrist,
+            §4.5) or "line" (translation along the line from the frame's
+            origin to the wrist point, axis None: the elbow's {B}).
     """
 
     text: str
@@ -1016,26 +1022,91 @@ class ThesisStatement:
     fixed_deg: dict
     rank_drop: int
     tie: tuple | None = None
+    directions: tuple = ()
+
+
+def _direction_lost(ident: Identifier, q, direction, lost: np.ndarray) -> bool:
+    """Whether ``direction`` (see :class:`ThesisStatement`) lies in the span
+    of the lost task directions ``lost`` (columns of U for σ = 0, task rows)
+    at q, to 1e-6."""
+    kind, axis, frame = direction
+    ident.plant.SetPositions(ident.context, q)
+    X_WF = ident.plant.GetFrameByName(frame).CalcPoseInWorld(ident.context)
+    if kind == "line":
+        p_W = ident.tool.CalcPoseInWorld(ident.context).multiply(ident.p_TW)
+        a = p_W - X_WF.translation()
+        a = a / np.linalg.norm(a)
+    else:
+        a = X_WF.rotation().matrix()[:, AXIS.index(axis)]
+    u = np.zeros(6)
+    if kind in ("translation", "line"):
+        u[:3] = a
+    elif kind == "rotation":
+        u[3:] = a
+    elif kind == "rotation part":
+        rot = _rows_to_6(ident, lost)[3:]  # rotational parts of the lost space
+        Q, sigma, _ = np.linalg.svd(rot, full_matrices=False)
+        Q = Q[:, sigma > 1e-9]
+        return bool(Q.size and np.linalg.norm(Q.T @ a) > 1 - 1e-6)
+    else:
+        raise ValueError(f"unknown direction kind {kind!r}")
+    u_task = u[ident.rows]
+    if np.linalg.norm(u_task) < 1e-9:
+        return False
+    u_task = u_task / np.linalg.norm(u_task)
+    return bool(np.linalg.norm(lost.T @ u_task) > 1 - 1e-6)
+
+
+def _direction_text(direction) -> str:
+    kind, axis, frame = direction
+    if kind == "line":
+        return f"translation along the line from {{{frame}}} to the wrist point"
+    if kind == "rotation part":
+        return f"rotation about {axis} of {{{frame}}}, coupled"
+    return f"{kind} along {axis} of {{{frame}}}".replace(
+        "rotation along", "rotation about"
+    )
+
+
+def _rows_to_6(ident: Identifier, vectors: np.ndarray) -> np.ndarray:
+    """Task-row vectors (m × k) back into [v; ω] (6 × k), zeros elsewhere."""
+    out = np.zeros((6, vectors.shape[1]))
+    out[ident.rows] = vectors
+    return out
 
 
 THESIS_STATEMENTS = {
     "puma560": [
-        ThesisStatement("elbow lock d4 c3 - a3 s3 = 0 at q3 = 92.68°",
-                        "eq. 4.2", {3: 92.6836}, 1),
-        ThesisStatement("wrist s5 = 0", "eq. 4.2", {5: 0.0}, 1),
+        ThesisStatement("elbow lock d4 c3 - a3 s3 = 0 at q3 = 92.68°: translation "
+                        "along x of {B}, the line from the base to the wrist point",
+                        "eq. 4.2, 4.19-4.20", {3: 92.6836}, 1,
+                        directions=(("line", None, "link0"),)),
+        ThesisStatement("wrist s5 = 0: rotation about x of {4} (coupled with a "
+                        "translation)", "eq. 4.2, §4.5, §4.6.3", {5: 0.0}, 1,
+                        directions=(("rotation part", "x", "link4"),)),
     ],
     "pa10": [
         ThesisStatement("elbow s4 = 0: translation along Z4", "Table 4.2",
-                        {4: 0.0}, 1),
+                        {4: 0.0}, 1, directions=(("translation", "z", "dh4"),)),
         ThesisStatement("s2 = s3 = s4 = 0: translation along Z4 and Y4",
-                        "Table 4.2", {2: 0.0, 3: 0.0, 4: 0.0}, 2),
+                        "Table 4.2", {2: 0.0, 3: 0.0, 4: 0.0}, 2,
+                        directions=(("translation", "z", "dh4"),
+                                    ("translation", "y", "dh4"))),
         ThesisStatement("internal s2 = 0 ∧ c3 = 0: translation along Z4",
-                        "§4.4.4, §4.6.7", {2: 0.0, 3: 90.0}, 1),
+                        "§4.4.4, §4.6.7", {2: 0.0, 3: 90.0}, 1,
+                        directions=(("translation", "z", "dh4"),)),
         ThesisStatement("q2 … q5 = 0: translation along Z4, Y4 and rotation "
                         "about X4, 3 DoF", "Table 4.2, §4.4.4, §4.6.7",
-                        {2: 0.0, 3: 0.0, 4: 0.0, 5: 0.0}, 3),
-        ThesisStatement("the arm and the wrist straightened (q2 … q6 = 0): 3 DoF",
-                        "Fig. 4.8", {2: 0.0, 3: 0.0, 4: 0.0, 5: 0.0, 6: 0.0}, 3),
+                        {2: 0.0, 3: 0.0, 4: 0.0, 5: 0.0}, 3,
+                        directions=(("translation", "z", "dh4"),
+                                    ("translation", "y", "dh4"),
+                                    ("rotation", "x", "dh4"))),
+        ThesisStatement("the arm and the wrist straightened (q2 … q6 = 0): 3 DoF, "
+                        "Table 4.2's Z4, Y4 and rotation about X4", "Fig. 4.8",
+                        {2: 0.0, 3: 0.0, 4: 0.0, 5: 0.0, 6: 0.0}, 3,
+                        directions=(("translation", "z", "dh4"),
+                                    ("translation", "y", "dh4"),
+                                    ("rotation", "x", "dh4"))),
     ],
     "puma7": [
         ThesisStatement("s5 = 0 ∧ s6 = 0: coupled, missed by J_ω alone",
@@ -1048,7 +1119,9 @@ THESIS_STATEMENTS = {
                         {7: 0.0, 8: 0.0}, 1, tie=(6, 5, 0.0)),
     ],
     "planar2r": [
-        ThesisStatement("outstretched q2 = 0", "§4.6.6, Fig. 5.1", {2: 0.0}, 1),
+        ThesisStatement("outstretched q2 = 0: translation along x of {1}",
+                        "§4.6.6, Fig. 5.1", {2: 0.0}, 1,
+                        directions=(("translation", "x", "link1"),)),
     ],
 }  # fmt: skip
 
@@ -1069,6 +1142,7 @@ def check_statements(
     out = []
     for st in statements:
         drops = []
+        direction_hits = np.zeros(len(st.directions), dtype=int)
         for _ in range(samples * 20):
             q = rng.uniform(ident.lower, ident.upper)
             for joint, deg in st.fixed_deg.items():
@@ -1079,19 +1153,37 @@ def check_statements(
             if np.any(q < ident.lower) or np.any(q > ident.upper):
                 continue
             drops.append(ident.rank_drop(q, tol=tol))
+            if st.directions:
+                J = ident.task_J(q)
+                U, S, _ = np.linalg.svd(J)
+                rank = int(np.sum(S > tol * max(S[0], 1.0)))
+                lost = U[:, rank:]
+                direction_hits += [
+                    _direction_lost(ident, q, d, lost) for d in st.directions
+                ]
             if len(drops) == samples:
                 break
         if not drops:
             found = None
         else:
             found = {"generic": min(drops), "max": max(drops), "samples": len(drops)}
+        directions = [
+            {"direction": _direction_text(d), "lost_at": int(hits)}
+            for d, hits in zip(st.directions, direction_hits, strict=True)
+        ]
+        agrees = (
+            found is not None
+            and found["generic"] == st.rank_drop
+            and all(d["lost_at"] == found["samples"] for d in directions)
+        )
         out.append(
             {
                 "statement": st.text,
                 "source": st.source,
                 "stated_rank_drop": st.rank_drop,
                 "found_rank_drop": found,
-                "agrees": found is not None and found["generic"] == st.rank_drop,
+                "directions": directions,
+                "agrees": agrees,
             }
         )
     return out

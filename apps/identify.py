@@ -127,8 +127,9 @@ def format_report(report, seconds: float | None = None) -> str:
     if d["thesis_checks"]:
         lines.append("")
         lines.append(
-            "the thesis's statements, checked (rank drop of J at random values of "
-            "the other joints within the limits):"
+            "the thesis's statements, checked (rank drop of J, and the directions "
+            "the thesis names, at random values of the other joints within the "
+            "limits):"
         )
         for c in d["thesis_checks"]:
             found = c["found_rank_drop"]
@@ -146,6 +147,14 @@ def format_report(report, seconds: float | None = None) -> str:
                 f"  {verdict} {c['source']}: {c['statement']}: states "
                 f"{c['stated_rank_drop']}, {seen}"
             )
+            if c["directions"] and found is not None:
+                lines.append(
+                    "           lost there: "
+                    + "; ".join(
+                        f"{d['direction']} at {d['lost_at']}/{found['samples']}"
+                        for d in c["directions"]
+                    )
+                )
     for note in d["notes"]:
         lines.append("")
         lines.append(f"note: {note}")

@@ -234,7 +234,31 @@ def test_thesis_statement_checks_of_the_pa10(pa10):
     differing = [c for c in checks if not c["agrees"]]
     assert [c["statement"][:11] for c in differing] == ["q2 … q5 = 0"]
     assert differing[0]["found_rank_drop"] == {"generic": 2, "max": 2, "samples": 20}
+    # Z4 and Y4 are lost at q2..q5 = 0, the rotation about X4 only with q6 = 0.
+    assert [d["lost_at"] for d in differing[0]["directions"]] == [20, 20, 0]
     assert found["the arm and "]["found_rank_drop"]["generic"] == 3
+    assert [d["lost_at"] for d in found["the arm and "]["directions"]] == [20] * 3
+
+
+def test_thesis_direction_check_rejects_a_wrong_direction():
+    """The direction check can fail: at the planar arm's outstretched pose
+    translation along x of {1} (along the arm) is lost, along y of {1} is
+    not; at the PUMA's elbow lock the line to the wrist point is lost, the
+    vertical z of {0} is not; at its wrist lock a rotation about x of {4} is,
+    about z of {4} is not."""
+    from opspace.analysis.identification import ThesisStatement
+
+    def lost_at(robot, fixed, directions):
+        st = ThesisStatement("probe", "-", fixed, 1, directions=directions)
+        (check,) = check_statements(Identifier(robot), [st], samples=10)
+        return [d["lost_at"] for d in check["directions"]]
+
+    x1, y1 = ("translation", "x", "link1"), ("translation", "y", "link1")
+    assert lost_at("planar2r", {2: 0.0}, (x1, y1)) == [10, 0]
+    line, z0 = ("line", None, "link0"), ("translation", "z", "link0")
+    assert lost_at("puma560", {3: 92.6836}, (line, z0)) == [10, 0]
+    rx4, rz4 = ("rotation part", "x", "link4"), ("rotation part", "z", "link4")
+    assert lost_at("puma560", {5: 0.0}, (rx4, rz4)) == [10, 0]
 
 
 @pytest.mark.parametrize("robot", ["puma560", "puma7", "planar2r"])
