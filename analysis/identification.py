@@ -1114,9 +1114,12 @@ THESIS_STATEMENTS = {
     ],
     "puma560_xr4000": [
         ThesisStatement("position q5 = -90° ∧ q5 + q6 = +2.68° (the sign the "
-                        "model's limits allow)", "§8.4", {5: -90.0, 6: 92.6836}, 1),
-        ThesisStatement("orientation s7 = s8 = s56 = 0", "§8.4",
-                        {7: 0.0, 8: 0.0}, 1, tie=(6, 5, 0.0)),
+                        "model's limits allow): translation along Z0", "§8.4.1",
+                        {5: -90.0, 6: 92.6836}, 1,
+                        directions=(("translation", "z", "link0"),)),
+        ThesisStatement("orientation s7 = s8 = s56 = 0: rotation about X7 (the "
+                        "arm's {4})", "§8.4.2", {7: 0.0, 8: 0.0}, 1,
+                        tie=(6, 5, 0.0), directions=(("rotation", "x", "link4"),)),
     ],
     "planar2r": [
         ThesisStatement("outstretched q2 = 0: translation along x of {1}",
