@@ -202,6 +202,23 @@ class Identifier:
         rank = int(np.sum(sigma > tol * max(sigma[0], 1.0)))
         return min(J.shape) - rank
 
+    def singular_spaces(self, q, tol: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
+        """(lost, null) of the task J at q: the left singular vectors for
+        σ = 0 (columns, the lost task directions) and a basis of its null
+        space (rows, J v = 0)."""
+        U, S, Vt = np.linalg.svd(self.task_J(q))
+        rank = int(np.sum(S > tol * max(S[0], 1.0)))
+        return U[:, rank:], Vt[rank:]
+
+    def system(self, conditions: list[Condition]):
+        """(F, dF/dq) of a condition set (cached per set)."""
+        key = tuple(c.key() for c in conditions)
+        if key not in self._systems:
+            self._systems[key] = self.chain.lambdify_system(
+                [c.expr for c in conditions]
+            )
+        return self._systems[key]
+
     def random_q(self) -> np.ndarray:
         return self.rng.uniform(self.lower, self.upper)
 
@@ -212,12 +229,7 @@ class Identifier:
         if not conditions:
             return [self.random_q() for _ in range(tries)]
         margin = 1e-6
-        key = tuple(c.key() for c in conditions)
-        if key not in self._systems:
-            self._systems[key] = self.chain.lambdify_system(
-                [c.expr for c in conditions]
-            )
-        residual, jacobian = self._systems[key]
+        residual, jacobian = self.system(conditions)
         lower, upper = self.lower + margin, self.upper - margin
         for _ in range(max(tries * 3, 24)):
             q, error = _newton(residual, jacobian, self.random_q(), lower, upper)
@@ -597,11 +609,7 @@ def escape_fraction(ident: Identifier, q) -> float:
     motions of J at q lies along the lost direction u: max over null
     vectors v of |uᵀ ẍ₂| / |ẍ₂|, ẍ₂ = d²x/dε² along q + ε v (J v = 0, so the
     first-order motion is zero)."""
-    J = ident.task_J(q)
-    U, S, Vt = np.linalg.svd(J)
-    rank = int(np.sum(S > 1e-7 * max(S[0], 1.0)))
-    lost = U[:, rank:]
-    null = Vt[rank:]
+    lost, null = ident.singular_spaces(q)
     candidates = list(null) + [
         v / np.linalg.norm(v)
         for v in (ident.rng.normal(size=len(null)) @ null for _ in range(4))
@@ -658,14 +666,8 @@ def exit_share(ident: Identifier, conditions: list[Condition], q) -> float:
     positive: some null motion leaves the singular set (type 1). Unit-free
     (the s_i are functions of q alone), unlike :func:`escape_fraction`;
     reported next to it, not used for the type."""
-    J = ident.task_J(q)
-    _, S, Vt = np.linalg.svd(J)
-    rank = int(np.sum(S > 1e-7 * max(S[0], 1.0)))
-    null = Vt[rank:]
-    key = tuple(c.key() for c in conditions)
-    if key not in ident._systems:
-        ident._systems[key] = ident.chain.lambdify_system([c.expr for c in conditions])
-    gradients = ident._systems[key][1](q)
+    _, null = ident.singular_spaces(q)
+    gradients = ident.system(conditions)[1](q)
     shares = [
         float(np.linalg.norm(null @ g) / np.linalg.norm(g))
         for g in gradients
@@ -1157,10 +1159,7 @@ def check_statements(
                 continue
             drops.append(ident.rank_drop(q, tol=tol))
             if st.directions:
-                J = ident.task_J(q)
-                U, S, _ = np.linalg.svd(J)
-                rank = int(np.sum(S > tol * max(S[0], 1.0)))
-                lost = U[:, rank:]
+                lost = ident.singular_spaces(q, tol=tol)[0]
                 direction_hits += [
                     _direction_lost(ident, q, d, lost) for d in st.directions
                 ]

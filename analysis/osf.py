@@ -31,7 +31,7 @@ from scipy.linalg.lapack import dposv as _dposv
 
 from opspace.analysis.task_space import (
     inertia_and_spectrum,
-    skew,
+    rotation_to_6d,
 )
 
 __all__ = [
@@ -39,8 +39,8 @@ __all__ = [
     "TaskReduction",
     "VirtualJoints",
     "compute_osf",
+    "motion_selection",
     "selection_matrices",
-    "wrench_at_point",
 ]
 
 
@@ -59,21 +59,14 @@ def selection_matrices(R_WT, motion_axes) -> tuple[np.ndarray, np.ndarray]:
     sigma = np.asarray(motion_axes, dtype=float).reshape(6)
     if not np.all((sigma == 0.0) | (sigma == 1.0)):
         raise ValueError(f"motion_axes must be 0/1 flags, got {list(sigma)}")
-    R = R_WT.matrix() if hasattr(R_WT, "matrix") else np.asarray(R_WT, dtype=float)
-    Omega = np.zeros((6, 6))
-    Omega[:3, :3] = (R * sigma[:3]) @ R.T
-    Omega[3:, 3:] = (R * sigma[3:]) @ R.T
+    Omega = motion_selection(rotation_to_6d(R_WT), sigma)
     return Omega, np.eye(6) - Omega
 
 
-def wrench_at_point(F_S_S, R_WS, p_SP_W) -> np.ndarray:
-    """Shifts a wrench [f; m] given at the origin of S, expressed in S, to the
-    point P and expresses it in W: f_W = R_WS f_S, m_P = R_WS m_S + p_PS × f_W."""
-    F = np.asarray(F_S_S, dtype=float).reshape(6)
-    R = R_WS.matrix() if hasattr(R_WS, "matrix") else np.asarray(R_WS)
-    f_W = R @ F[:3]
-    m_W = R @ F[3:] + skew(-np.asarray(p_SP_W, dtype=float)) @ f_W
-    return np.concatenate([f_W, m_W])
+def motion_selection(R6_WT: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+    """Ω = R diag(σ) Rᵀ (2.14), R = blockdiag(R_WT, R_WT), for checked 0/1
+    flags σ: the per-tick form of :func:`selection_matrices`."""
+    return (R6_WT * sigma) @ R6_WT.T
 
 
 @dataclass(frozen=True)

@@ -85,9 +85,10 @@ class ProgressBar:
 
 def simulate(
     station: Station, duration: float, progress=None, seed: int = 0
-) -> tuple[Simulator, float, bool]:
+) -> tuple[Simulator, float, bool, str | None]:
     """Runs the station's diagram to ``duration``; (the simulator, whose
-    context holds the logs, wall seconds, partial).
+    context holds the logs, wall seconds, partial, and when and why Drake
+    stopped the run early, or None).
 
     ``seed`` seeds every random source of the diagram (the sensor noise)."""
     simulator = Simulator(station.diagram)
@@ -100,7 +101,7 @@ def simulate(
         station.visualizer.StartRecording(False)
     simulator.Initialize()
     start = time.perf_counter()
-    partial = False
+    partial, stopped = False, None
     steps = max(int(np.ceil(duration / 0.05)), 1)
     try:
         for k in range(1, steps + 1):
@@ -115,7 +116,7 @@ def simulate(
         partial = True
         lines = str(error).strip().splitlines()
         message = lines[0].rstrip(".") if lines else type(error).__name__
-        station.stopped = f"at t = {context.get_time():.4f} s: {message}"
+        stopped = f"at t = {context.get_time():.4f} s: {message}"
     finally:
         if progress is not None:
             progress.close()
@@ -123,7 +124,7 @@ def simulate(
     if station.visualizer is not None:
         station.visualizer.StopRecording()
         station.visualizer.PublishRecording()
-    return simulator, wall, partial
+    return simulator, wall, partial, stopped
 
 
 def collect_logs(station: Station, simulator: Simulator) -> dict:
@@ -137,7 +138,12 @@ def collect_logs(station: Station, simulator: Simulator) -> dict:
 
 
 def compute_metrics(
-    scenario: Scenario, station: Station, logs: dict, wall: float, partial: bool
+    scenario: Scenario,
+    station: Station,
+    logs: dict,
+    wall: float,
+    partial: bool,
+    stopped: str | None = None,
 ) -> tuple[dict, dict]:
     """The run's figures, and the derived series the plots draw."""
     plant = station.plant
@@ -231,7 +237,7 @@ def compute_metrics(
     metrics["real_time_factor"] = simulated / wall if wall > 0 else None
     metrics["saturated_fraction"] = float(np.mean(logs["diagnostics"][14] > 0))
     metrics["partial"] = partial
-    metrics["stopped"] = station.stopped
+    metrics["stopped"] = stopped
     return metrics, series
 
 
@@ -255,11 +261,11 @@ def run(
         configure_scene(meshcat, get_robot(scenario.robot))
     station = build_station(scenario, meshcat=meshcat if record else None)
     bar = ProgressBar(scenario.duration) if progress else None
-    simulator, wall, partial = simulate(
+    simulator, wall, partial, stopped = simulate(
         station, scenario.duration, bar, seed=scenario.seed
     )
     logs = collect_logs(station, simulator)
-    metrics, series = compute_metrics(scenario, station, logs, wall, partial)
+    metrics, series = compute_metrics(scenario, station, logs, wall, partial, stopped)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "metrics.json").write_text(

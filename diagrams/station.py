@@ -64,8 +64,6 @@ class Station:
     visualizer: object | None
     meshcat: Meshcat | None
     surfaces: list  # (name, X_W_top, normal_W) of each surface's top face
-    # Set by a run that Drake stopped early: when and why.
-    stopped: str | None = None
 
 
 class PoseToVector(LeafSystem):

@@ -64,7 +64,12 @@ from pydrake.systems.framework import LeafSystem
 from scipy.linalg.lapack import dsyevd as _dsyevd
 
 from opspace.analysis import task_space as ts
-from opspace.analysis.osf import TaskReduction, VirtualJoints, compute_osf
+from opspace.analysis.osf import (
+    TaskReduction,
+    VirtualJoints,
+    compute_osf,
+    motion_selection,
+)
 
 DIAGNOSTICS_NAMES = (
     "e_vx",
@@ -312,9 +317,8 @@ class OperationalSpaceController(LeafSystem):
 
         # The task specification (2.14-2.16) is made in T:
         # Ω = R diag(σ) Rᵀ, Ω̄ = R diag(1 - σ) Rᵀ, R = blockdiag(R_WT, R_WT).
-        R6 = np.zeros((6, 6))
-        R6[:3, :3] = R6[3:, 3:] = R_WT
-        Omega = (R6 * sigma) @ R6.T
+        R6 = ts.rotation_to_6d(R_WT)
+        Omega = motion_selection(R6, sigma)
 
         # Force law (2.8) in T. The sensor's wrench [f; m] at S in S is moved
         # to T by a constant 6×6 (one body), and f_contact = -f_sensor (2.9).
