@@ -23,12 +23,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from pydrake.common import RandomGenerator
 from pydrake.common.yaml import yaml_dump_typed
 from pydrake.geometry import Meshcat
-from pydrake.systems.analysis import Simulator
 
-from opspace.analysis import metrics as mx
+from opspace.diagrams.run_metrics import compute_metrics
+from opspace.diagrams.runner import RunDiagram, build_run, collect_logs, simulate
 from opspace.diagrams.scenario import (
     Scenario,
     ScenarioError,
@@ -37,208 +36,17 @@ from opspace.diagrams.scenario import (
     scenario_names,
     scenario_path,
 )
-from opspace.diagrams.station import Station, build_station
 
 from . import plots
+from .progress import Progress
 
 
 @dataclass
 class RunResult:
     metrics: dict
     out_dir: Path | None
-    station: Station
+    run: RunDiagram
     logs: dict
-
-
-class ProgressBar:
-    """A one-line progress bar on stderr (a few plain lines when not a tty)."""
-
-    def __init__(self, total: float, stream=None, width: int = 30):
-        self.total, self.width = total, width
-        self.stream = sys.stderr if stream is None else stream
-        self.tty = getattr(self.stream, "isatty", lambda: False)()
-        self.start = time.perf_counter()
-        self._last_decile = -1
-
-    def update(self, t: float) -> None:
-        fraction = min(t / self.total, 1.0) if self.total > 0 else 1.0
-        wall = time.perf_counter() - self.start
-        rtf = t / wall if wall > 0 else 0.0
-        filled = int(round(self.width * fraction))
-        line = (
-            f"[{'#' * filled}{'.' * (self.width - filled)}] {100 * fraction:5.1f}% "
-            f"t = {t:6.2f} / {self.total:.2f} s, real-time factor {rtf:4.2f}"
-        )
-        if self.tty:
-            self.stream.write("\r" + line)
-            self.stream.flush()
-        elif int(fraction * 10) != self._last_decile:
-            self._last_decile = int(fraction * 10)
-            self.stream.write(line + "\n")
-            self.stream.flush()
-
-    def close(self) -> None:
-        if self.tty:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def simulate(
-    station: Station, duration: float, progress=None, seed: int = 0
-) -> tuple[Simulator, float, bool, str | None]:
-    """Runs the station's diagram to ``duration``; (the simulator, whose
-    context holds the logs, wall seconds, partial, and when and why Drake
-    stopped the run early, or None).
-
-    ``seed`` seeds every random source of the diagram (the sensor noise)."""
-    simulator = Simulator(station.diagram)
-    context = simulator.get_mutable_context()
-    station.diagram.SetRandomContext(context, RandomGenerator(seed))
-    station.plant.SetPositions(
-        station.plant.GetMyMutableContextFromRoot(context), station.q0
-    )
-    if station.visualizer is not None:
-        station.visualizer.StartRecording(False)
-    simulator.Initialize()
-    start = time.perf_counter()
-    partial, stopped = False, None
-    steps = max(int(np.ceil(duration / 0.05)), 1)
-    try:
-        for k in range(1, steps + 1):
-            simulator.AdvanceTo(min(duration, k * duration / steps))
-            if progress is not None:
-                progress.update(context.get_time())
-    except KeyboardInterrupt:
-        partial = True
-    except RuntimeError as error:
-        # Drake stops a diverging run itself (NaN in an input port, a contact
-        # solver that fails): keep what ran and say why.
-        partial = True
-        lines = str(error).strip().splitlines()
-        message = lines[0].rstrip(".") if lines else type(error).__name__
-        stopped = f"at t = {context.get_time():.4f} s: {message}"
-    finally:
-        if progress is not None:
-            progress.close()
-    wall = time.perf_counter() - start
-    if station.visualizer is not None:
-        station.visualizer.StopRecording()
-        station.visualizer.PublishRecording()
-    return simulator, wall, partial, stopped
-
-
-def collect_logs(station: Station, simulator: Simulator) -> dict:
-    context = simulator.get_context()
-    logs = {}
-    for name, sink in station.loggers.items():
-        log = sink.FindLog(context)
-        logs[name] = log.data().copy()
-        logs[f"{name}_t"] = log.sample_times().copy()
-    return logs
-
-
-def compute_metrics(
-    scenario: Scenario,
-    station: Station,
-    logs: dict,
-    wall: float,
-    partial: bool,
-    stopped: str | None = None,
-) -> tuple[dict, dict]:
-    """The run's figures, and the derived series the plots draw."""
-    plant = station.plant
-    nq = plant.num_positions()
-    # Alignment. The loggers publish at t_k before the discrete updates at
-    # t_k, and the discrete plant's (sampled) output ports still report the
-    # state sampled at its last update, x(t_{k-1}); the controller's and the
-    # sensor's state outputs are likewise those computed at t_{k-1}, while a
-    # reference's output is its value at t_k. So plant, controller and sensor
-    # sample k belong to time t_{k-1}, with reference sample k - 1.
-    n = logs["state"].shape[1] - 1
-    t = logs["state_t"][:n]
-    x = logs["state"][:, 1:]
-    aligned = {
-        "X_desired": logs["X_desired"][:, :n],
-        "F_desired": logs["F_desired"][:, :n],
-        "wrench_true": logs["wrench_true"][:, 1:],
-        "wrench_measured": logs["wrench_measured"][:, 1:],
-    }
-    context = plant.CreateDefaultContext()
-    tool = plant.GetFrameByName(scenario.controller.operational_frame)
-    sensor_frame = plant.GetFrameByName(scenario.controller.sensor_frame)
-    p_WT = np.zeros((3, t.size))
-    R_WT = []
-    R_TS = None
-    for k in range(t.size):
-        plant.SetPositions(context, x[:nq, k])
-        X = tool.CalcPoseInWorld(context)
-        p_WT[:, k] = X.translation()
-        R_WT.append(X.rotation().matrix())
-        if R_TS is None:
-            R_TS = sensor_frame.CalcPose(context, tool).rotation().matrix()
-    sigma = scenario.controller.motion_axes
-    pose = mx.tool_pose_errors(p_WT, R_WT, aligned["X_desired"], sigma)
-    metrics = {
-        "position_error_max_m": pose["position_error_max_m"],
-        "position_error_rms_m": pose["position_error_rms_m"],
-        "orientation_error_max_rad": pose["orientation_error_max_rad"],
-        "joint_speed_max_rad_s": float(np.abs(x[nq:]).max()),
-    }
-    metrics.update(mx.torque_figures(logs["tau"]))
-
-    # Wrenches in the tool frame, as exerted on the environment (-F_env).
-    def to_T(F_S):
-        R6 = np.zeros((6, 6))
-        R6[:3, :3] = R6[3:, 3:] = R_TS
-        return -(R6 @ F_S)
-
-    # The sensor's [f; m] is about S's origin; shift the moment to T.
-    context_T = plant.CreateDefaultContext()
-    p_TS_T = sensor_frame.CalcPose(context_T, tool).translation()
-
-    def shift_to_T(F_T_at_S):
-        f, m = F_T_at_S[:3], F_T_at_S[3:]
-        return np.vstack([f, m + np.cross(p_TS_T, f, axis=0)])
-
-    f_true_T = shift_to_T(to_T(aligned["wrench_true"]))
-    f_meas_T = shift_to_T(to_T(aligned["wrench_measured"]))
-    series = {
-        "t": t,
-        "e_p_T": pose["e_p_T"],
-        "e_o_T": pose["e_o_T"],
-        "f_true_T": f_true_T,
-        "f_meas_T": f_meas_T,
-        "F_desired_T": aligned["F_desired"],
-        "v": x[nq:],
-    }
-    force_axes = [i for i in range(6) if sigma[i] == 0]
-    if force_axes:
-        m = scenario.metrics
-        metrics.update(
-            mx.force_figures(
-                t,
-                f_true_T,
-                aligned["F_desired"],
-                sigma,
-                settle_time=m.settle_time,
-                band=m.force_band,
-                contact_threshold=m.contact_threshold,
-                f_measured_T=f_meas_T,
-            )
-        )
-        in_contact = np.linalg.norm(f_true_T[:3], axis=0) > m.contact_threshold
-        normals = [station.surfaces[0][2]] * t.size if station.surfaces else []
-        if normals:
-            metrics["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
-                R_WT, normals, in_contact
-            )
-    simulated = float(t[-1]) if t.size else 0.0
-    metrics["simulated_time_s"] = simulated
-    metrics["real_time_factor"] = simulated / wall if wall > 0 else None
-    metrics["saturated_fraction"] = float(np.mean(logs["diagnostics"][14] > 0))
-    metrics["partial"] = partial
-    metrics["stopped"] = stopped
-    return metrics, series
 
 
 def run(
@@ -259,13 +67,17 @@ def run(
         from opspace.diagrams.robots import get_robot
 
         configure_scene(meshcat, get_robot(scenario.robot))
-    station = build_station(scenario, meshcat=meshcat if record else None)
-    bar = ProgressBar(scenario.duration) if progress else None
-    simulator, wall, partial, stopped = simulate(
-        station, scenario.duration, bar, seed=scenario.seed
-    )
-    logs = collect_logs(station, simulator)
-    metrics, series = compute_metrics(scenario, station, logs, wall, partial, stopped)
+    diagram = build_run(scenario, meshcat=meshcat if record else None)
+    bar = Progress(scenario.duration) if progress else None
+    outcome = simulate(diagram, scenario.duration, bar.update if bar else None,
+                       seed=scenario.seed)  # fmt: skip
+    if bar is not None:
+        bar.close()
+    logs = collect_logs(diagram, outcome.simulator)
+    metrics, series = compute_metrics(
+        scenario, diagram.station, logs, outcome.wall_s, outcome.partial,
+        outcome.stopped,
+    )  # fmt: skip
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "metrics.json").write_text(
@@ -277,10 +89,10 @@ def run(
             **{f"derived_{k}": v for k, v in series.items()},
         )
         if plots_on:
-            write_plots(scenario, station, name, out_dir, logs, series)
+            write_plots(scenario, diagram, name, out_dir, logs, series)
         if record and meshcat is not None:
             (out_dir / "replay.html").write_text(meshcat.StaticHtml())
-    return RunResult(metrics=metrics, out_dir=out_dir, station=station, logs=logs)
+    return RunResult(metrics=metrics, out_dir=out_dir, run=diagram, logs=logs)
 
 
 def _strict_json(value):
@@ -295,8 +107,8 @@ def _strict_json(value):
     return value
 
 
-def write_plots(scenario, station, name, out_dir, logs, series) -> None:
-    plant = station.plant
+def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> None:
+    plant = diagram.plant
     t = series["t"]
     joints = [
         plant.get_joint(i).name()
@@ -305,7 +117,7 @@ def write_plots(scenario, station, name, out_dir, logs, series) -> None:
     ]
     plots.plot_tracking(out_dir, t, series["e_p_T"], series["e_o_T"], name)
     plots.plot_joint_speeds(out_dir, t, series["v"], joints, name)
-    limits = station.controller._effort_limit
+    limits = diagram.stack.controller.effort_limits
     plots.plot_torques(out_dir, logs["tau_t"], logs["tau"], limits, joints, name)
     axes = [i for i in range(6) if scenario.controller.motion_axes[i] == 0]
     if axes:
@@ -375,7 +187,7 @@ def main(args: argparse.Namespace) -> int:
         raise ValueError("--wait keeps the live Meshcat open: it needs --meshcat")
     name = _name(args.scenario)
     out_dir = Path(args.out) if args.out else Path("runs") / name
-    # Everything that can be wrong with the scenario fails in build_station,
+    # Everything that can be wrong with the scenario fails in build_run,
     # before run() creates the output folder.
     meshcat = None
     if args.meshcat:
@@ -430,4 +242,4 @@ def list_arguments(parser: argparse.ArgumentParser) -> None:
     del parser
 
 
-__all__ = ["ScenarioError", "run", "simulate", "compute_metrics"]
+__all__ = ["ScenarioError", "run"]

@@ -9,14 +9,19 @@ Units: SI, angles in degrees where a field says ``_deg``.
 """
 
 import dataclasses
+import math
+import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import yaml
 from pydrake.common.yaml import yaml_load_typed
+from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import MultibodyPlantConfig
 
+from opspace.analysis import trajectories as tr
 from opspace.systems.force_torque_sensor import ForceTorqueSensorConfig
 from opspace.systems.operational_space_controller import (
     OperationalSpaceControllerConfig,
@@ -40,31 +45,108 @@ class InitialConfig:
     q: list[float] = field(default_factory=list)
 
 
-@dataclass
-class TrajectoryConfig:
-    """The motion reference of the tool frame, relative to its initial pose."""
+# --------------------------------------------------------------------------
+# The motion reference: a tagged union (``trajectory: !Quintic {...}``)
+# --------------------------------------------------------------------------
 
-    # hold | quintic | ellipse | sinusoid
-    kind: str = "hold"
-    # When the motion starts [s].
-    start_time: float = 0.0
-    # quintic: duration [s], translation [m] and rotation (roll-pitch-yaw
-    # about the world axes [deg]) from the initial pose.
-    duration: float = 1.0
+
+@dataclass
+class Hold:
+    """The tool holds its initial pose."""
+
+    def validate(self, prefix: str) -> None:
+        del prefix
+
+    def make(self, X_WT0: RigidTransform) -> tr.Hold:
+        """The reference, from the tool's initial pose X_WT0."""
+        return tr.Hold(X_WT0)
+
+
+@dataclass
+class Quintic:
+    """Rest-to-rest point-to-point motion from the initial pose (quintic
+    time scaling)."""
+
+    start_time: float = 0.0  # [s]
+    duration: float = 1.0  # [s]
+    # Translation [m] and rotation (roll-pitch-yaw about the world axes
+    # [deg]) of the end pose relative to the initial pose.
     displacement: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     rotation_rpy_deg: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
-    # ellipse: semi-axes [m] along the first two world axes of `plane`
-    # ("xy", "xz" or "yz"), lap time [s]; it starts at the initial pose.
-    semi_axes: list[float] = field(default_factory=lambda: [0.1, 0.05])
-    plane: str = "xy"
-    period: float = 10.0
-    # sinusoid: amplitude per world axis [m] and frequency [Hz].
-    amplitude: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
-    frequency: float = 0.5
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _positive(f"{prefix}.duration", self.duration)
+        _length(f"{prefix}.displacement", self.displacement, 3)
+        _length(f"{prefix}.rotation_rpy_deg", self.rotation_rpy_deg, 3)
+
+    def make(self, X_WT0: RigidTransform) -> tr.QuinticPointToPoint:
+        """The reference, from the tool's initial pose X_WT0."""
+        R_delta = RollPitchYaw(np.deg2rad(self.rotation_rpy_deg)).ToRotationMatrix()
+        X_end = RigidTransform(
+            R_delta @ X_WT0.rotation(),
+            X_WT0.translation() + np.array(self.displacement),
+        )
+        return tr.QuinticPointToPoint(X_WT0, X_end, self.duration, self.start_time)
 
 
 @dataclass
-class ForceStepConfig:
+class Ellipse:
+    """The position runs an ellipse that starts at the initial pose; fixed
+    orientation."""
+
+    start_time: float = 0.0  # [s]
+    # Semi-axes [m] along the first and second world axis of `plane`.
+    semi_axes: list[float] = field(default_factory=lambda: [0.1, 0.05])
+    plane: str = "xy"  # "xy", "xz" or "yz"
+    period: float = 10.0  # lap time [s]
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _length(f"{prefix}.semi_axes", self.semi_axes, 2)
+        _plane(f"{prefix}.plane", self.plane)
+        _positive(f"{prefix}.period", self.period)
+
+    def make(self, X_WT0: RigidTransform) -> tr.Ellipse:
+        """The reference, from the tool's initial pose X_WT0."""
+        u, w = _plane_axes(self.plane)
+        center = RigidTransform(
+            X_WT0.rotation(), X_WT0.translation() - self.semi_axes[0] * u
+        )
+        return tr.Ellipse(
+            center, self.semi_axes, (u, w), self.period, 0.0, self.start_time
+        )
+
+
+@dataclass
+class Sinusoid:
+    """p(t) = p0 + A sin(2π f (t - t0)) per world axis; fixed orientation."""
+
+    start_time: float = 0.0  # [s]
+    amplitude: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m]
+    frequency: float = 0.5  # [Hz]
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _length(f"{prefix}.amplitude", self.amplitude, 3)
+        _nonnegative(f"{prefix}.frequency", self.frequency)
+
+    def make(self, X_WT0: RigidTransform) -> tr.Sinusoid:
+        """The reference, from the tool's initial pose X_WT0."""
+        return tr.Sinusoid(X_WT0, self.amplitude, self.frequency, 0.0, self.start_time)
+
+
+#: The trajectory variants; YAML selects one by its tag.
+TrajectoryConfig = Hold | Quintic | Ellipse | Sinusoid
+
+
+# --------------------------------------------------------------------------
+# The force reference: a tagged union (``force: !Square {...}``)
+# --------------------------------------------------------------------------
+
+
+@dataclass
+class ForceStep:
     """From `time` on, the desired wrench is `wrench`."""
 
     time: float = 0.0  # [s]
@@ -74,19 +156,68 @@ class ForceStepConfig:
 
 
 @dataclass
-class ForceReferenceConfig:
-    """The desired contact wrench."""
+class Steps:
+    """A list of steps (the first one's wrench also holds before its time)."""
 
-    # steps: the list below. square: `axis` alternates between `values`
-    # every `interval` seconds from `start_time`.
-    kind: str = "steps"
-    steps: list[ForceStepConfig] = field(default_factory=lambda: [ForceStepConfig()])
+    steps: list[ForceStep] = field(default_factory=lambda: [ForceStep()])
+    # Blend between values over this time [s] (0 = jump).
+    ramp_time: float = 0.0
+
+    def validate(self, prefix: str) -> None:
+        if not self.steps:
+            raise ScenarioError(f"{prefix}.steps needs at least one step")
+        for i, step in enumerate(self.steps):
+            _length(f"{prefix}.steps[{i}].wrench", step.wrench, 6)
+            _finite(f"{prefix}.steps[{i}].time", step.time)
+            if i and not step.time > self.steps[i - 1].time:
+                raise ScenarioError(
+                    f"{prefix}.steps[{i}].time must be later than the step "
+                    f"before, got {step.time}"
+                )
+        _nonnegative(f"{prefix}.ramp_time", self.ramp_time)
+
+    def schedule(self, duration: float) -> list[tuple[float, list[float]]]:
+        """(time, wrench) steps."""
+        del duration
+        return [(s.time, list(s.wrench)) for s in self.steps]
+
+
+@dataclass
+class Square:
+    """One axis alternates between `values` every `interval` seconds from
+    `start_time` (zero wrench before it)."""
+
     axis: int = 2  # 0..5 in [fx fy fz mx my mz]
-    values: list[float] = field(default_factory=lambda: [20.0, 15.0])
+    values: list[float] = field(default_factory=lambda: [20.0, 15.0])  # [N, N m]
     interval: float = 2.0  # [s]
     start_time: float = 0.0  # [s]
     # Blend between values over this time [s] (0 = jump).
     ramp_time: float = 0.0
+
+    def validate(self, prefix: str) -> None:
+        if not 0 <= self.axis <= 5:
+            raise ScenarioError(f"{prefix}.axis must be 0..5, got {self.axis}")
+        if not self.values:
+            raise ScenarioError(f"{prefix}.values needs at least one value")
+        _positive(f"{prefix}.interval", self.interval)
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _nonnegative(f"{prefix}.ramp_time", self.ramp_time)
+
+    def schedule(self, duration: float) -> list[tuple[float, list[float]]]:
+        """(time, wrench) steps over ``duration``."""
+        steps = [(0.0, [0.0] * 6)] if self.start_time > 0 else []
+        t, i = self.start_time, 0
+        while t < duration:
+            wrench = [0.0] * 6
+            wrench[self.axis] = self.values[i % len(self.values)]
+            steps.append((t, wrench))
+            t += self.interval
+            i += 1
+        return steps
+
+
+#: The force-reference variants; YAML selects one by its tag.
+ForceReferenceConfig = Steps | Square
 
 
 @dataclass
@@ -112,10 +243,21 @@ class SurfaceConfig:
     relaxation_time: float = 0.1  # [s], sap
     hunt_crossley_dissipation: float = 5.0  # [s/m], lagged / similar / tamsi
 
+    def validate(self, prefix: str) -> None:
+        if len(self.size) != 3 or min(self.size) <= 0:
+            raise ScenarioError(f"{prefix}.size needs 3 positive values")
+        _positive(f"{prefix}.hydroelastic_modulus", self.hydroelastic_modulus)
+        for name in ("friction", "relaxation_time", "hunt_crossley_dissipation"):
+            _nonnegative(f"{prefix}.{name}", getattr(self, name))
+
 
 @dataclass
 class EnvironmentConfig:
     surfaces: list[SurfaceConfig] = field(default_factory=list)
+
+    def validate(self, prefix: str) -> None:
+        for i, surface in enumerate(self.surfaces):
+            surface.validate(f"{prefix}.surfaces[{i}]")
 
 
 @dataclass
@@ -124,6 +266,9 @@ class ControllerModelConfig:
 
     # Every body's mass and inertia are multiplied by this (1 = exact).
     mass_scale: float = 1.0
+
+    def validate(self, prefix: str) -> None:
+        _positive(f"{prefix}.mass_scale", self.mass_scale)
 
 
 @dataclass
@@ -135,6 +280,10 @@ class MetricsConfig:
     force_band: float = 0.5
     # Contact counts as lost when the normal force stays below this [N].
     contact_threshold: float = 0.5
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.settle_time", self.settle_time)
+        _positive(f"{prefix}.force_band", self.force_band)
 
 
 @dataclass
@@ -158,15 +307,18 @@ class Scenario:
         default_factory=ControllerModelConfig
     )
     sensor: ForceTorqueSensorConfig = field(default_factory=ForceTorqueSensorConfig)
-    trajectory: TrajectoryConfig = field(default_factory=TrajectoryConfig)
-    force: ForceReferenceConfig = field(default_factory=ForceReferenceConfig)
+    # The motion reference (!Hold, !Quintic, !Ellipse, !Sinusoid).
+    trajectory: TrajectoryConfig = field(default_factory=Hold)
+    # The force reference (!Steps, !Square).
+    force: ForceReferenceConfig = field(default_factory=Steps)
     environment: EnvironmentConfig = field(default_factory=EnvironmentConfig)
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
     # Meshcat replay frame rate [Hz].
     replay_fps: float = 30.0
 
     def validate(self) -> None:
-        """Raises ScenarioError naming the first bad field."""
+        """Raises ScenarioError naming the first bad field. Each section
+        validates its own fields (``validate(prefix)`` next to them)."""
         from opspace.diagrams.robots import get_robot
 
         try:
@@ -185,67 +337,15 @@ class Scenario:
             self.sensor.validate("sensor")
         except ValueError as error:
             raise ScenarioError(str(error)) from None
-        _positive("controller_model.mass_scale", self.controller_model.mass_scale)
-        t = self.trajectory
-        kinds = ("hold", "quintic", "ellipse", "sinusoid")
-        if t.kind not in kinds:
-            raise ScenarioError(
-                f"trajectory.kind must be one of {', '.join(kinds)}, got {t.kind!r}"
-            )
-        _positive("trajectory.duration", t.duration)
-        _positive("trajectory.period", t.period)
-        _nonnegative("trajectory.frequency", t.frequency)
-        _nonnegative("trajectory.start_time", t.start_time)
-        for name, size in (
-            ("displacement", 3),
-            ("rotation_rpy_deg", 3),
-            ("semi_axes", 2),
-            ("amplitude", 3),
-        ):
-            if len(getattr(t, name)) != size:
-                raise ScenarioError(f"trajectory.{name} needs {size} values")
-        if t.plane not in ("xy", "xz", "yz"):
-            raise ScenarioError(
-                f"trajectory.plane must be xy, xz or yz, got {t.plane!r}"
-            )
-        f = self.force
-        if f.kind not in ("steps", "square"):
-            raise ScenarioError(f"force.kind must be steps or square, got {f.kind!r}")
-        for i, step in enumerate(f.steps):
-            if len(step.wrench) != 6:
-                raise ScenarioError(f"force.steps[{i}].wrench needs 6 values")
-        if not 0 <= f.axis <= 5:
-            raise ScenarioError(f"force.axis must be 0..5, got {f.axis}")
-        _positive("force.interval", f.interval)
-        _nonnegative("force.ramp_time", f.ramp_time)
-        for i, s in enumerate(self.environment.surfaces):
-            if len(s.size) != 3 or min(s.size) <= 0:
-                raise ScenarioError(
-                    f"environment.surfaces[{i}].size needs 3 positive values"
-                )
-            _positive(
-                f"environment.surfaces[{i}].hydroelastic_modulus",
-                s.hydroelastic_modulus,
-            )
-            for name in ("friction", "relaxation_time", "hunt_crossley_dissipation"):
-                _nonnegative(f"environment.surfaces[{i}].{name}", getattr(s, name))
-        _nonnegative("metrics.settle_time", self.metrics.settle_time)
-        _positive("metrics.force_band", self.metrics.force_band)
+        self.controller_model.validate("controller_model")
+        self.trajectory.validate("trajectory")
+        self.force.validate("force")
+        self.environment.validate("environment")
+        self.metrics.validate("metrics")
 
     def force_steps(self) -> list[tuple[float, list[float]]]:
         """The force reference as (time, wrench) steps over the duration."""
-        f = self.force
-        if f.kind == "steps":
-            return [(s.time, list(s.wrench)) for s in f.steps]
-        steps = [(0.0, [0.0] * 6)] if f.start_time > 0 else []
-        t, i = f.start_time, 0
-        while t < self.duration:
-            wrench = [0.0] * 6
-            wrench[f.axis] = f.values[i % len(f.values)]
-            steps.append((t, wrench))
-            t += f.interval
-            i += 1
-        return steps
+        return self.force.schedule(self.duration)
 
 
 def _positive(name: str, value: float) -> None:
@@ -256,6 +356,26 @@ def _positive(name: str, value: float) -> None:
 def _nonnegative(name: str, value: float) -> None:
     if not value >= 0:
         raise ScenarioError(f"{name} must be ≥ 0, got {value}")
+
+
+def _finite(name: str, value: float) -> None:
+    if not math.isfinite(value):
+        raise ScenarioError(f"{name} must be finite, got {value}")
+
+
+def _length(name: str, values: list, size: int) -> None:
+    if len(values) != size:
+        raise ScenarioError(f"{name} needs {size} values, got {len(values)}")
+
+
+def _plane_axes(plane: str) -> tuple[np.ndarray, np.ndarray]:
+    axes = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}[plane]
+    return np.eye(3)[axes[0]], np.eye(3)[axes[1]]
+
+
+def _plane(name: str, plane: str) -> None:
+    if plane not in ("xy", "xz", "yz"):
+        raise ScenarioError(f"{name} must be xy, xz or yz, got {plane!r}")
 
 
 # --------------------------------------------------------------------------
@@ -316,17 +436,19 @@ def load_scenario_text(text: str) -> Scenario:
 
 def _load_text(text: str, defaults: Scenario, source: str) -> Scenario:
     try:
-        data = yaml.safe_load(text)
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as error:
         first = str(error).splitlines()[0]
         raise ScenarioError(f"{source}: not valid YAML ({first})") from None
-    if data is None:
+    if node is None:
         return defaults
-    if not isinstance(data, dict):
+    if not isinstance(node, yaml.MappingNode):
         raise ScenarioError(f"{source}: a scenario is a mapping of fields")
-    _check_keys(Scenario, data, "", source)
+    _check_node(Scenario, defaults, node, "", source)
     try:
-        return yaml_load_typed(schema=Scenario, data=text, defaults=defaults)
+        return yaml_load_typed(
+            schema=Scenario, data=yaml.serialize(node), defaults=defaults
+        )
     except (RuntimeError, ValueError, TypeError) as error:
         message = " ".join(str(error).split())
         raise ScenarioError(f"{source}: {message}") from None
@@ -342,23 +464,70 @@ def _field_types(cls) -> dict[str, object] | None:
     return None
 
 
-def _check_keys(cls, data, path: str, source: str) -> None:
-    """Names the first key of ``data`` that ``cls`` does not have."""
-    types = _field_types(cls)
-    if types is None or not isinstance(data, dict):
+def _variants(sub) -> tuple | None:
+    """The classes of a tagged-union field type, or None."""
+    if typing.get_origin(sub) in (typing.Union, types.UnionType):
+        variants = tuple(a for a in typing.get_args(sub) if a is not type(None))
+        if all(dataclasses.is_dataclass(v) for v in variants):
+            return variants
+    return None
+
+
+def _check_node(cls, default, node, path: str, source: str) -> None:
+    """Names the first key of the YAML ``node`` that ``cls`` does not have.
+
+    A tagged union's mapping is checked against the variant its tag names;
+    an untagged one keeps the variant the defaults hold (so that
+    ``--scenario_text "trajectory: {duration: 2}"`` changes the duration of
+    the scenario's quintic), and the tag is written into the node for
+    ``yaml_load_typed``."""
+    fields = _field_types(cls)
+    if fields is None or not isinstance(node, yaml.MappingNode):
         return
-    for key, value in data.items():
+    for key_node, value in node.value:
+        key = key_node.value
         full = f"{path}.{key}" if path else str(key)
-        if key not in types:
-            known = ", ".join(types)
-            raise ScenarioError(f"{source}: unknown key '{full}' (known: {known})")
-        sub = types[key]
+        if key not in fields:
+            known = ", ".join(fields)
+            hint = ""
+            if key == "kind" and path in ("trajectory", "force"):
+                hint = f"; {path} takes a tag, e.g. {path}: !{_TAG_EXAMPLE[path]}"
+            raise ScenarioError(
+                f"{source}: unknown key '{full}' (known: {known}){hint}"
+            )
+        sub = fields[key]
         if sub is None:
             continue
+        sub_default = getattr(default, key, None) if default is not None else None
+        variants = _variants(sub)
+        if variants is not None:
+            by_tag = {f"!{v.__name__}": v for v in variants}
+            if value.tag in by_tag:
+                chosen = by_tag[value.tag]
+            elif value.tag.startswith("!") and not value.tag.startswith("!!"):
+                raise ScenarioError(
+                    f"{source}: {full}: unknown variant '{value.tag}' "
+                    f"(known: {', '.join(by_tag)})"
+                )
+            else:
+                chosen = type(sub_default) if sub_default is not None else variants[0]
+                if isinstance(value, yaml.MappingNode):
+                    value.tag = f"!{chosen.__name__}"
+            if type(sub_default) is not chosen:
+                sub_default = None
+            _check_node(chosen, sub_default, value, full, source)
+            continue
         origin = typing.get_origin(sub)
-        if origin is list and isinstance(value, list):
+        if origin is list and isinstance(value, yaml.SequenceNode):
             (item_type,) = typing.get_args(sub)
-            for i, item in enumerate(value):
-                _check_keys(item_type, item, f"{full}[{i}]", source)
+            for i, item in enumerate(value.value):
+                _check_node(item_type, None, item, f"{full}[{i}]", source)
+        elif origin in (typing.Union, types.UnionType):  # Optional[config]
+            inner = [a for a in typing.get_args(sub) if a is not type(None)]
+            if len(inner) == 1:
+                _check_node(inner[0], sub_default, value, full, source)
         else:
-            _check_keys(sub, value, full, source)
+            _check_node(sub, sub_default, value, full, source)
+
+
+_TAG_EXAMPLE = {"trajectory": "Quintic {duration: 3.0}", "force": "Square {}"}

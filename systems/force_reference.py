@@ -25,18 +25,15 @@ class ForceReference(LeafSystem):
     Args:
         steps: [(t_i, [fx fy fz mx my mz]), ...] with increasing t_i [s, N, N m].
         ramp_time: blend time between values [s], ≥ 0.
+
+    The schedule is validated where it is configured (the scenario's
+    ``force`` variants, ``Steps.validate`` / ``Square.validate``).
     """
 
     def __init__(self, steps, ramp_time: float = 0.0):
         super().__init__()
-        if not steps:
-            raise ValueError("force reference: at least one step is needed")
         times = np.array([float(t) for t, _ in steps])
         values = np.array([np.asarray(F, dtype=float).reshape(6) for _, F in steps])
-        if np.any(np.diff(times) <= 0):
-            raise ValueError("force reference: step times must increase")
-        if ramp_time < 0:
-            raise ValueError(f"force reference: ramp_time must be ≥ 0, got {ramp_time}")
         self._times, self._values, self._ramp = times, values, float(ramp_time)
         self.DeclareVectorOutputPort("F_desired", 6, self._calc)
 

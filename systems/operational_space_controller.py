@@ -58,6 +58,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.common.containers import namedview
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
@@ -89,6 +90,10 @@ DIAGNOSTICS_NAMES = (
     "saturated",
     "singular",
 )
+
+#: A named view of a diagnostics vector (or of a logged 16 × N array):
+#: ``Diagnostics(log).saturated`` is the saturation flag's row.
+Diagnostics = namedview("Diagnostics", DIAGNOSTICS_NAMES)
 
 
 @dataclass
@@ -278,6 +283,11 @@ class OperationalSpaceController(LeafSystem):
     def controller_plant(self):
         return self._plant
 
+    @property
+    def effort_limits(self) -> np.ndarray:
+        """|τ| limits per generalized velocity [N m, N] (inf: unlimited)."""
+        return self._effort_limit.copy()
+
     def _update(self, context, discrete_state) -> None:
         cfg = self._config
         plant, pc = self._plant, self._plant_context
@@ -398,10 +408,11 @@ class OperationalSpaceController(LeafSystem):
         diagnostics = discrete_state.get_mutable_value(self._diag_index)
         diagnostics[:6] = e
         diagnostics[6:12] = e_f_T
-        diagnostics[12] = math.sqrt(max(sigma_min_sq, 0.0))
-        diagnostics[13] = high / low if low > 0.0 else math.inf
-        diagnostics[14] = saturated
-        diagnostics[15] = singular
+        d = Diagnostics(diagnostics)
+        d.sigma_min_J = math.sqrt(max(sigma_min_sq, 0.0))
+        d.cond_Lambda = high / low if low > 0.0 else math.inf
+        d.saturated = saturated
+        d.singular = singular
 
 
 class _NoReduction:
@@ -414,6 +425,7 @@ class _NoVirtualJoints:
 
 __all__ = [
     "DIAGNOSTICS_NAMES",
+    "Diagnostics",
     "OperationalSpaceController",
     "OperationalSpaceControllerConfig",
 ]

@@ -12,7 +12,7 @@ controller:
   force_ki: 2.0
   force_kv: 80.0
   force_integral_limit: 2.0
-force: {kind: square, axis: 2, values: [20.0, 15.0], interval: 2.0}
+force: !Square {axis: 2, values: [20.0, 15.0], interval: 2.0}
 environment:
   surfaces:
   - {name: plate, size: [0.4, 0.4, 0.05], gap_below_tool: 0.001}

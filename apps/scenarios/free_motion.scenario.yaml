@@ -5,8 +5,7 @@ description: "PUMA free motion, non-singular point-to-point (Fig. 5.7)"
 robot: puma560
 duration: 4.0
 initial: {pose: home}
-trajectory:
-  kind: quintic
+trajectory: !Quintic
   start_time: 0.2
   duration: 3.0
   displacement: [-0.20, 0.25, 0.15]

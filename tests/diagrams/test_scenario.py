@@ -9,7 +9,8 @@ from opspace.diagrams.scenario import (
     load_scenario_text,
     scenario_names,
 )
-from opspace.diagrams.station import build_station
+from opspace.diagrams.runner import build_run
+from opspace.diagrams.station import make_station
 
 
 def test_shipped_scenarios_load_and_build():
@@ -17,7 +18,7 @@ def test_shipped_scenarios_load_and_build():
     for name in scenario_names():
         scenario = load_scenario(name)
         assert scenario.description
-        build_station(scenario)
+        build_run(scenario)
 
 
 def test_overrides_change_only_what_they_name():
@@ -46,7 +47,18 @@ def test_overrides_change_only_what_they_name():
         ),
         ("controller: {force_kp: -0.1}", "controller.force_kp must be ≥ 0"),
         ("controller: {natural_frequency: -45}", "controller.natural_frequency"),
-        ("trajectory: {kind: spiral}", "trajectory.kind"),
+        ("trajectory: {kind: spiral}", "unknown key 'trajectory.kind'"),
+        ("trajectory: !Spiral {}", "unknown variant '!Spiral'"),
+        ("trajectory: !Ellipse {plane: ab}", "trajectory.plane must be xy"),
+        ("trajectory: !Quintic {displacement: [1, 2]}", "trajectory.displacement"),
+        ("trajectory: !Quintic {period: 3}", "unknown key 'trajectory.period'"),
+        ("force: !Square {axis: 7}", "force.axis must be 0..5"),
+        ("force: !Square {values: []}", "force.values needs at least one"),
+        (
+            "force: !Steps {steps: [{time: 1}, {time: 0.5}]}",
+            "force.steps[1].time must be later",
+        ),
+        ("force: !Steps {steps: [{wrench: [1, 2]}]}", "force.steps[0].wrench"),
         ("robot: puma999", "unknown robot 'puma999'"),
         ("duration: 0", "duration must be > 0"),
         ("sensor: {cutoff_frequency: -5}", "sensor.cutoff_frequency"),
@@ -62,7 +74,7 @@ def test_bad_scenarios_are_one_line_errors_naming_the_field(text, words):
 def test_unknown_frame_fails_at_build_time_naming_it():
     scenario = load_scenario_text("controller: {operational_frame: tool_tip}")
     with pytest.raises(ScenarioError, match="unknown frame 'tool_tip'"):
-        build_station(scenario)
+        make_station(scenario)
 
 
 def test_unknown_scenario_name():
@@ -74,14 +86,12 @@ def test_surface_dissipation_reaches_the_geometry():
     """Both dissipation parameters of a surface land in its proximity
     properties (SAP reads the relaxation time, the other approximations
     Hunt & Crossley), and the pad carries its own."""
-    from opspace.diagrams.station import build_station
-
     scenario = load_scenario(
         "force_steps_fixed_base",
         "environment: {surfaces: [{name: plate, size: [0.4, 0.4, 0.05], "
         "relaxation_time: 0.03, hunt_crossley_dissipation: 7.0}]}",
     )
-    station = build_station(scenario)
+    station = make_station(scenario)
     inspector = station.scene_graph.model_inspector()
     found = {}
     for geometry_id in inspector.GetAllGeometryIds():
@@ -94,3 +104,31 @@ def test_surface_dissipation_reaches_the_geometry():
     assert found.get("plate") == (0.03, 7.0), found
     pads = [v for k, v in found.items() if k != "plate"]
     assert pads == [(0.1, 5.0)], found
+
+
+def test_tagged_unions_select_variants_and_keep_fields_on_override():
+    """A tag selects the variant; an untagged override changes a field of the
+    variant the scenario has; a new tag starts that variant from its
+    defaults; the resolved scenario round-trips through YAML."""
+    from pydrake.common.yaml import yaml_dump_typed
+
+    from opspace.diagrams.scenario import Ellipse, Quintic, Square, Steps
+
+    base = load_scenario("free_motion")
+    assert isinstance(base.trajectory, Quintic)
+    longer = load_scenario("free_motion", "trajectory: {duration: 2.5}")
+    assert longer.trajectory.duration == 2.5
+    assert longer.trajectory.displacement == base.trajectory.displacement
+    ellipse = load_scenario("free_motion", "trajectory: !Ellipse {period: 4}")
+    assert isinstance(ellipse.trajectory, Ellipse) and ellipse.trajectory.period == 4
+    assert ellipse.trajectory.semi_axes == Ellipse().semi_axes
+    force = load_scenario("force_steps_fixed_base")
+    assert isinstance(force.force, Square)
+    times = [t for t, _ in force.force_steps()]
+    assert times == [0.0, 2.0, 4.0, 6.0, 8.0]
+    assert isinstance(load_scenario_text("{}").force, Steps)
+    for name in scenario_names():
+        scenario = load_scenario(name)
+        text = yaml_dump_typed(scenario)
+        # (Drake's config structs have no ==: compare the dumps.)
+        assert yaml_dump_typed(load_scenario_text(text)) == text, name

@@ -108,5 +108,3 @@ def test_force_reference_steps_and_ramp():
     ramped = ForceReference([(0.0, [0] * 6), (1.0, [0, 0, 10, 0, 0, 0])], ramp_time=0.5)
     assert ramped.value_at(1.25)[2] == pytest.approx(5.0)
     assert ramped.value_at(1.6)[2] == pytest.approx(10.0)
-    with pytest.raises(ValueError, match="increase"):
-        ForceReference([(1.0, [0] * 6), (0.5, [0] * 6)])

@@ -1,0 +1,157 @@
+"""The controller stack: references → (handler) → (augmenter) → OSF →
+(base interface), one diagram built from the scenario's controller section.
+
+``make_controller_stack(scenario, X_WT0)`` returns a :class:`ControllerStack`
+whose ``diagram`` (named ``controller_stack``) reads the robot's state and the
+F/T reading and writes the actuation. The stages it chains:
+
+1. **references**: ``TaskTrajectory`` (the scenario's ``trajectory``, placed
+   at the tool's initial pose X_WT0) and ``ForceReference`` (``force``);
+2. **singularity handler** (ch. 5–6; ``task_reduction``, ``tau0``),
+   **virtual-joint augmenter** (ch. 7; ``virtual_joints``): absent until
+   their issues add them;
+3. **OperationalSpaceController** on its own model of the robot
+   (``controller_model``: a MultibodyPlant without the scene, optionally
+   with mass error), never on the simulated plant;
+4. **base velocity interface** (ch. 8; ``velocity_command``): absent.
+
+A stage joins by connecting its ports to those of the stages around it (see
+``_add_references`` and ``_add_controller``), not by editing one long
+function.
+
+Exported ports (:data:`STACK_INPUTS`, :data:`STACK_OUTPUTS`):
+
+================================ =============================================
+``robot.state``                  in: [q; v] (from the station)
+``ft_sensor.wrench_measured``    in: [f; m] at S in S (from the station)
+``robot.actuation``              out: τ for every joint
+``controller.diagnostics``       out: see ``DIAGNOSTICS_NAMES``
+``controller.velocity_command``  out: δq (Table 8.1)
+``reference.X_WT_desired``       out: RigidTransform
+``reference.V_WT_desired``       out: [v; ω] in W
+``reference.A_WT_desired``       out: [v̇; ω̇] in W
+``reference.F_desired``          out: [f; m] in T, on the environment
+================================ =============================================
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pydrake.math import RigidTransform
+from pydrake.multibody.tree import BodyIndex, SpatialInertia
+from pydrake.systems.framework import DiagramBuilder
+
+from opspace.diagrams.robots import make_robot_plant
+from opspace.diagrams.scenario import Scenario, ScenarioError
+from opspace.systems.force_reference import ForceReference
+from opspace.systems.operational_space_controller import (
+    OperationalSpaceController,
+)
+from opspace.systems.task_trajectory import TaskTrajectory
+
+STACK_INPUTS = ("robot.state", "ft_sensor.wrench_measured")
+STACK_OUTPUTS = (
+    "robot.actuation",
+    "controller.diagnostics",
+    "controller.velocity_command",
+    "reference.X_WT_desired",
+    "reference.V_WT_desired",
+    "reference.A_WT_desired",
+    "reference.F_desired",
+)
+
+
+@dataclass
+class ControllerStack:
+    """The stack's diagram and handles to its systems."""
+
+    diagram: object  # the Diagram named "controller_stack"
+    controller: OperationalSpaceController
+    trajectory: TaskTrajectory
+    force_reference: ForceReference
+
+
+def controller_model(scenario: Scenario):
+    """The controller's own model of the robot and its context, with the
+    scenario's mass error applied (every body's mass × ``mass_scale``)."""
+    plant = make_robot_plant(scenario.robot)
+    context = plant.CreateDefaultContext()
+    scale = scenario.controller_model.mass_scale
+    if scale != 1.0:
+        for i in range(1, plant.num_bodies()):  # every body but the world
+            body = plant.get_body(BodyIndex(i))
+            M_BBo_B = body.CalcSpatialInertiaInBodyFrame(context)
+            body.SetSpatialInertiaInBodyFrame(
+                context,
+                SpatialInertia(
+                    M_BBo_B.get_mass() * scale,
+                    M_BBo_B.get_com(),
+                    M_BBo_B.get_unit_inertia(),
+                ),
+            )
+    return plant, context
+
+
+def _add_references(builder, scenario: Scenario, X_WT0: RigidTransform):
+    trajectory = builder.AddNamedSystem(
+        "task_trajectory", TaskTrajectory(scenario.trajectory.make(X_WT0))
+    )
+    force_reference = builder.AddNamedSystem(
+        "force_reference",
+        ForceReference(scenario.force_steps(), scenario.force.ramp_time),
+    )
+    return trajectory, force_reference
+
+
+def _add_controller(builder, scenario: Scenario, trajectory, force_reference):
+    plant, context = controller_model(scenario)
+    try:
+        controller = OperationalSpaceController(
+            plant, scenario.controller, controller_context=context
+        )
+    except ValueError as error:
+        raise ScenarioError(str(error)) from None
+    builder.AddNamedSystem("controller", controller)
+    for name in ("X_WT_desired", "V_WT_desired", "A_WT_desired"):
+        builder.Connect(trajectory.GetOutputPort(name), controller.GetInputPort(name))
+    builder.Connect(
+        force_reference.GetOutputPort("F_desired"),
+        controller.GetInputPort("F_desired"),
+    )
+    return controller
+
+
+def make_controller_stack(scenario: Scenario, X_WT0: RigidTransform) -> ControllerStack:
+    """The controller stack of ``scenario`` (see the module docstring); X_WT0
+    is the tool's initial pose, where the references start.
+
+    Raises:
+        ScenarioError: a controller setting that does not fit the robot.
+    """
+    builder = DiagramBuilder()
+    trajectory, force_reference = _add_references(builder, scenario, X_WT0)
+    controller = _add_controller(builder, scenario, trajectory, force_reference)
+
+    builder.ExportInput(controller.GetInputPort("estimated_state"), "robot.state")
+    builder.ExportInput(
+        controller.GetInputPort("wrench_measured"), "ft_sensor.wrench_measured"
+    )
+    for port, name in (
+        (controller.GetOutputPort("generalized_force"), "robot.actuation"),
+        (controller.GetOutputPort("diagnostics"), "controller.diagnostics"),
+        (controller.GetOutputPort("velocity_command"), "controller.velocity_command"),
+        (trajectory.GetOutputPort("X_WT_desired"), "reference.X_WT_desired"),
+        (trajectory.GetOutputPort("V_WT_desired"), "reference.V_WT_desired"),
+        (trajectory.GetOutputPort("A_WT_desired"), "reference.A_WT_desired"),
+        (force_reference.GetOutputPort("F_desired"), "reference.F_desired"),
+    ):
+        builder.ExportOutput(port, name)
+    diagram = builder.Build()
+    diagram.set_name("controller_stack")
+    return ControllerStack(
+        diagram=diagram,
+        controller=controller,
+        trajectory=trajectory,
+        force_reference=force_reference,
+    )

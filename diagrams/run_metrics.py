@@ -1,0 +1,129 @@
+"""The figures of a run, from its logs: the glue between the diagram's
+loggers and the plain functions of ``opspace.analysis.metrics``.
+
+The keys are the table of DESIGN.md and docs/metrics.md.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from opspace.analysis import metrics as mx
+from opspace.diagrams.scenario import Scenario
+from opspace.diagrams.station import Station
+from opspace.systems.operational_space_controller import Diagnostics
+
+
+def compute_metrics(
+    scenario: Scenario,
+    station: Station,
+    logs: dict,
+    wall: float,
+    partial: bool,
+    stopped: str | None = None,
+) -> tuple[dict, dict]:
+    """The run's figures (``metrics.json``, docs/metrics.md), and the derived
+    series the plots draw (tool-frame errors and wrenches, joint speeds).
+
+    Args:
+        scenario: the scenario that ran.
+        station: its station (the plant's kinematics, the surfaces).
+        logs: :func:`~opspace.diagrams.runner.collect_logs`'s dictionary.
+        wall: wall-clock seconds of the simulation.
+        partial: the run was interrupted or stopped.
+        stopped: when and why Drake stopped it, or None.
+    """
+    plant = station.plant
+    nq = plant.num_positions()
+    # Alignment. The loggers publish at t_k before the discrete updates at
+    # t_k, and the discrete plant's (sampled) output ports still report the
+    # state sampled at its last update, x(t_{k-1}); the controller's and the
+    # sensor's state outputs are likewise those computed at t_{k-1}, while a
+    # reference's output is its value at t_k. So plant, controller and sensor
+    # sample k belong to time t_{k-1}, with reference sample k - 1.
+    n = logs["state"].shape[1] - 1
+    t = logs["state_t"][:n]
+    x = logs["state"][:, 1:]
+    aligned = {
+        "X_desired": logs["X_desired"][:, :n],
+        "F_desired": logs["F_desired"][:, :n],
+        "wrench_true": logs["wrench_true"][:, 1:],
+        "wrench_measured": logs["wrench_measured"][:, 1:],
+    }
+    context = plant.CreateDefaultContext()
+    tool = plant.GetFrameByName(scenario.controller.operational_frame)
+    sensor_frame = plant.GetFrameByName(scenario.controller.sensor_frame)
+    p_WT = np.zeros((3, t.size))
+    R_WT = []
+    R_TS = None
+    for k in range(t.size):
+        plant.SetPositions(context, x[:nq, k])
+        X = tool.CalcPoseInWorld(context)
+        p_WT[:, k] = X.translation()
+        R_WT.append(X.rotation().matrix())
+        if R_TS is None:
+            R_TS = sensor_frame.CalcPose(context, tool).rotation().matrix()
+    sigma = scenario.controller.motion_axes
+    pose = mx.tool_pose_errors(p_WT, R_WT, aligned["X_desired"], sigma)
+    metrics = {
+        "position_error_max_m": pose["position_error_max_m"],
+        "position_error_rms_m": pose["position_error_rms_m"],
+        "orientation_error_max_rad": pose["orientation_error_max_rad"],
+        "joint_speed_max_rad_s": float(np.abs(x[nq:]).max()),
+    }
+    metrics.update(mx.torque_figures(logs["tau"]))
+
+    # Wrenches in the tool frame, as exerted on the environment (-F_env).
+    def to_T(F_S):
+        R6 = np.zeros((6, 6))
+        R6[:3, :3] = R6[3:, 3:] = R_TS
+        return -(R6 @ F_S)
+
+    # The sensor's [f; m] is about S's origin; shift the moment to T.
+    context_T = plant.CreateDefaultContext()
+    p_TS_T = sensor_frame.CalcPose(context_T, tool).translation()
+
+    def shift_to_T(F_T_at_S):
+        f, m = F_T_at_S[:3], F_T_at_S[3:]
+        return np.vstack([f, m + np.cross(p_TS_T, f, axis=0)])
+
+    f_true_T = shift_to_T(to_T(aligned["wrench_true"]))
+    f_meas_T = shift_to_T(to_T(aligned["wrench_measured"]))
+    series = {
+        "t": t,
+        "e_p_T": pose["e_p_T"],
+        "e_o_T": pose["e_o_T"],
+        "f_true_T": f_true_T,
+        "f_meas_T": f_meas_T,
+        "F_desired_T": aligned["F_desired"],
+        "v": x[nq:],
+    }
+    force_axes = [i for i in range(6) if sigma[i] == 0]
+    if force_axes:
+        m = scenario.metrics
+        metrics.update(
+            mx.force_figures(
+                t,
+                f_true_T,
+                aligned["F_desired"],
+                sigma,
+                settle_time=m.settle_time,
+                band=m.force_band,
+                contact_threshold=m.contact_threshold,
+                f_measured_T=f_meas_T,
+            )
+        )
+        in_contact = np.linalg.norm(f_true_T[:3], axis=0) > m.contact_threshold
+        normals = [station.surfaces[0].normal_W] * t.size if station.surfaces else []
+        if normals:
+            metrics["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
+                R_WT, normals, in_contact
+            )
+    simulated = float(t[-1]) if t.size else 0.0
+    metrics["simulated_time_s"] = simulated
+    metrics["real_time_factor"] = simulated / wall if wall > 0 else None
+    diagnostics = Diagnostics(logs["diagnostics"])
+    metrics["saturated_fraction"] = float(np.mean(diagnostics.saturated > 0))
+    metrics["partial"] = partial
+    metrics["stopped"] = stopped
+    return metrics, series

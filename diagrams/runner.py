@@ -1,0 +1,175 @@
+"""The diagram of a run, and running it.
+
+``build_run(scenario, meshcat=None)`` connects the station
+(``station.py``) and the controller stack (``controller_stack.py``) by their
+exported ports, adds the loggers (Drake's ``LogVectorOutput``, sampled at
+the control rate) and, given a Meshcat, a ``MeshcatVisualizer`` on the
+station's query object: one diagram, whose picture (``GetGraphvizString``)
+shows the whole system (docs/architecture.md).
+
+``simulate(run, duration, progress)`` advances it with one ``Simulator``
+monitor reporting the simulated time; a Ctrl-C or a run that Drake stops
+(NaN in an input port, a failed contact solve) keeps what ran.
+``collect_logs`` reads the loggers back.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from pydrake.common import RandomGenerator
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import LogVectorOutput
+
+from opspace.diagrams.controller_stack import ControllerStack, make_controller_stack
+from opspace.diagrams.scenario import Scenario
+from opspace.diagrams.station import Station, make_station
+from opspace.systems.pose_to_vector import PoseToVector
+
+#: What each logger records: (log name, subsystem, exported port).
+LOGGED_PORTS = (
+    ("state", "station", "robot.state"),
+    ("tau", "controller_stack", "robot.actuation"),
+    ("diagnostics", "controller_stack", "controller.diagnostics"),
+    ("wrench_measured", "station", "ft_sensor.wrench_measured"),
+    ("F_desired", "controller_stack", "reference.F_desired"),
+    ("V_desired", "controller_stack", "reference.V_WT_desired"),
+    ("wrench_true", "station", "contact.wrench_true"),
+)
+
+
+@dataclass
+class RunDiagram:
+    """The diagram of a run and its parts."""
+
+    diagram: object
+    station: Station
+    stack: ControllerStack
+    loggers: dict  # log name -> VectorLogSink
+    visualizer: object | None
+    meshcat: Meshcat | None
+
+    @property
+    def plant(self):
+        return self.station.plant
+
+
+@dataclass
+class Outcome:
+    """How a simulation ended."""
+
+    simulator: Simulator  # its context holds the logs
+    wall_s: float
+    partial: bool  # interrupted or stopped early
+    stopped: str | None  # when and why Drake stopped the run, or None
+
+
+def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
+    """Station + controller stack + loggers (+ Meshcat) of ``scenario``.
+
+    Raises:
+        ScenarioError: a frame, pose or setting that does not fit the robot.
+    """
+    station = make_station(scenario)
+    stack = make_controller_stack(scenario, station.X_WT0)
+    builder = DiagramBuilder()
+    builder.AddSystem(station.diagram)
+    builder.AddSystem(stack.diagram)
+    for name in ("robot.state", "ft_sensor.wrench_measured"):
+        builder.Connect(
+            station.diagram.GetOutputPort(name), stack.diagram.GetInputPort(name)
+        )
+    builder.Connect(
+        stack.diagram.GetOutputPort("robot.actuation"),
+        station.diagram.GetInputPort("robot.actuation"),
+    )
+
+    period = scenario.controller.period
+    parts = {"station": station.diagram, "controller_stack": stack.diagram}
+    loggers = {}
+    for log_name, part, port in LOGGED_PORTS:
+        sink = LogVectorOutput(parts[part].GetOutputPort(port), builder, period)
+        sink.set_name(f"log_{log_name}")
+        loggers[log_name] = sink
+    to_vector = builder.AddNamedSystem("desired_pose_vector", PoseToVector())
+    builder.Connect(
+        stack.diagram.GetOutputPort("reference.X_WT_desired"),
+        to_vector.GetInputPort("X"),
+    )
+    sink = LogVectorOutput(to_vector.GetOutputPort("pose"), builder, period)
+    sink.set_name("log_X_desired")
+    loggers["X_desired"] = sink
+
+    visualizer = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder,
+            station.diagram.GetOutputPort("scene.query_object"),
+            meshcat,
+            MeshcatVisualizerParams(
+                role=Role.kIllustration, publish_period=1.0 / scenario.replay_fps
+            ),
+        )
+    diagram = builder.Build()
+    diagram.set_name(f"opspace_{scenario.robot}")
+    return RunDiagram(diagram, station, stack, loggers, visualizer, meshcat)
+
+
+def simulate(
+    run: RunDiagram,
+    duration: float,
+    progress: Callable[[float], None] | None = None,
+    seed: int = 0,
+) -> Outcome:
+    """Runs ``run``'s diagram to ``duration``.
+
+    ``seed`` seeds every random source of the diagram (the sensor noise);
+    ``progress`` is called with the simulated time from the simulator's
+    monitor (after every step: it should rate-limit itself)."""
+    simulator = Simulator(run.diagram)
+    context = simulator.get_mutable_context()
+    run.diagram.SetRandomContext(context, RandomGenerator(seed))
+    run.station.set_initial_state(context)
+    if progress is not None:
+
+        def monitor(root_context):
+            progress(root_context.get_time())
+            return EventStatus.Succeeded()
+
+        simulator.set_monitor(monitor)
+    if run.visualizer is not None:
+        run.visualizer.StartRecording(False)
+    simulator.Initialize()
+    start = time.perf_counter()
+    partial, stopped = False, None
+    try:
+        simulator.AdvanceTo(duration)
+    except KeyboardInterrupt:
+        partial = True
+    except RuntimeError as error:
+        # Drake stops a diverging run itself (NaN in an input port, a contact
+        # solver that fails): keep what ran and say why.
+        partial = True
+        lines = str(error).strip().splitlines()
+        message = lines[0].rstrip(".") if lines else type(error).__name__
+        stopped = f"at t = {context.get_time():.4f} s: {message}"
+    wall = time.perf_counter() - start
+    if run.visualizer is not None:
+        run.visualizer.StopRecording()
+        run.visualizer.PublishRecording()
+    return Outcome(simulator, wall, partial, stopped)
+
+
+def collect_logs(run: RunDiagram, simulator: Simulator) -> dict:
+    """Every logger's data and sample times (``NAME`` and ``NAME_t``)."""
+    context = simulator.get_context()
+    logs = {}
+    for name, sink in run.loggers.items():
+        log = sink.FindLog(context)
+        logs[name] = log.data().copy()
+        logs[f"{name}_t"] = log.sample_times().copy()
+    return logs

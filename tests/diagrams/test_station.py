@@ -1,0 +1,113 @@
+"""The station alone (no controller), the controller stack alone, and the
+two connected by the runner."""
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+from pydrake.systems.analysis import Simulator
+
+from opspace.analysis import task_space as ts
+from opspace.diagrams.controller_stack import (
+    STACK_INPUTS,
+    STACK_OUTPUTS,
+    make_controller_stack,
+)
+from opspace.diagrams.runner import build_run, collect_logs, simulate
+from opspace.diagrams.scenario import load_scenario
+from opspace.diagrams.station import STATION_INPUTS, STATION_OUTPUTS, make_station
+
+
+def _port_names(diagram, kind):
+    count = getattr(diagram, f"num_{kind}_ports")()
+    get = getattr(diagram, f"get_{kind}_port")
+    return tuple(get(i).get_name() for i in range(count))
+
+
+def test_station_runs_without_a_controller_under_constant_actuation():
+    """Gravity torques of q0 held constant: the arm stays near q0, resting
+    the pad 1 mm above the plate; the exported ports say what they promise."""
+    scenario = load_scenario("force_steps_fixed_base")
+    station = make_station(scenario)
+    diagram = station.diagram
+    assert _port_names(diagram, "input") == STATION_INPUTS
+    assert _port_names(diagram, "output") == STATION_OUTPUTS
+    plant = station.plant
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, station.q0)
+    tau_g = -plant.CalcGravityGeneralizedForces(plant_context)
+
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    station.set_initial_state(context)
+    diagram.GetInputPort("robot.actuation").FixValue(context, tau_g)
+    simulator.AdvanceTo(0.2)
+
+    x = diagram.GetOutputPort("robot.state").Eval(context)
+    assert x.shape == (12,)
+    # held by its own gravity torques the arm barely moves (the plant is the
+    # truth: no controller model in between)
+    np.testing.assert_allclose(x[:6], station.q0, atol=2e-3)
+    X_WT = diagram.GetOutputPort("tool.pose").Eval(context)
+    plant.SetPositions(plant_context, x[:6])
+    expected = plant.GetFrameByName("tool").CalcPoseInWorld(plant_context)
+    np.testing.assert_allclose(
+        X_WT.GetAsMatrix4(), expected.GetAsMatrix4(), atol=1e-9
+    )
+    np.testing.assert_allclose(
+        X_WT.translation(), station.X_WT0.translation(), atol=2e-3
+    )
+    # out of contact: no true contact wrench, and the sensor reads ~0 N
+    # (its noise, σ 0.1 N, filtered)
+    np.testing.assert_array_equal(
+        diagram.GetOutputPort("contact.wrench_true").Eval(context), np.zeros(6)
+    )
+    measured = diagram.GetOutputPort("ft_sensor.wrench_measured").Eval(context)
+    assert np.abs(measured[:3]).max() < 0.5
+    assert [s.name for s in station.surfaces] == ["plate"]
+    top = station.surfaces[0].X_W_top.translation()
+    assert top[2] == pytest.approx(station.X_WT0.translation()[2] - 0.001)
+
+
+def test_controller_stack_alone_holds_the_initial_pose():
+    """The stack built from free_motion, fed the initial state and a zero
+    wrench: its desired pose is the initial pose before the motion starts,
+    and its torque is the gravity compensation of the controller's model."""
+    scenario = load_scenario("free_motion")
+    station = make_station(scenario)
+    stack = make_controller_stack(scenario, station.X_WT0)
+    diagram = stack.diagram
+    assert _port_names(diagram, "input") == STACK_INPUTS
+    assert _port_names(diagram, "output") == STACK_OUTPUTS
+    context = diagram.CreateDefaultContext()
+    x0 = np.concatenate([station.q0, np.zeros(6)])
+    diagram.GetInputPort("robot.state").FixValue(context, x0)
+    diagram.GetInputPort("ft_sensor.wrench_measured").FixValue(context, np.zeros(6))
+    diagram.ExecuteInitializationEvents(context)
+    X_d = diagram.GetOutputPort("reference.X_WT_desired").Eval(context)
+    assert isinstance(X_d, RigidTransform)
+    np.testing.assert_allclose(
+        X_d.GetAsMatrix4(), station.X_WT0.GetAsMatrix4(), atol=1e-12
+    )
+    tau = diagram.GetOutputPort("robot.actuation").Eval(context)
+    plant = stack.controller.controller_plant
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, station.q0)
+    np.testing.assert_allclose(tau, ts.gravity_vector(plant, plant_context), atol=1e-9)
+
+
+def test_the_full_run_diagram_tracks():
+    """Station + stack + loggers: a short free_motion run tracks its quintic
+    and every logger has one sample per control tick."""
+    scenario = load_scenario("free_motion", "duration: 0.5")
+    run = build_run(scenario)
+    names = {run.diagram.GetSystems()[i].get_name() for i in range(3)}
+    assert {"station", "controller_stack"} <= names
+    times = []
+    outcome = simulate(run, scenario.duration, progress=times.append)
+    assert not outcome.partial and outcome.stopped is None
+    assert times and times[-1] == pytest.approx(0.5)
+    logs = collect_logs(run, outcome.simulator)
+    counts = {k: v.shape[1] for k, v in logs.items() if not k.endswith("_t")}
+    assert set(counts.values()) == {501}, counts
+    diagnostics = logs["diagnostics"]
+    assert np.abs(diagnostics[:3]).max() < 1e-4  # position error [m]
