@@ -2,6 +2,7 @@
 
 import pytest
 
+from opspace.diagrams.runner import build_run
 from opspace.diagrams.scenario import (
     ScenarioError,
     apply_overrides,
@@ -9,7 +10,6 @@ from opspace.diagrams.scenario import (
     load_scenario_text,
     scenario_names,
 )
-from opspace.diagrams.runner import build_run
 from opspace.diagrams.station import make_station
 
 

@@ -50,9 +50,7 @@ def test_station_runs_without_a_controller_under_constant_actuation():
     X_WT = diagram.GetOutputPort("tool.pose").Eval(context)
     plant.SetPositions(plant_context, x[:6])
     expected = plant.GetFrameByName("tool").CalcPoseInWorld(plant_context)
-    np.testing.assert_allclose(
-        X_WT.GetAsMatrix4(), expected.GetAsMatrix4(), atol=1e-9
-    )
+    np.testing.assert_allclose(X_WT.GetAsMatrix4(), expected.GetAsMatrix4(), atol=1e-9)
     np.testing.assert_allclose(
         X_WT.translation(), station.X_WT0.translation(), atol=2e-3
     )

@@ -34,8 +34,11 @@ def test_frame_pose_is_the_plants_kinematics():
     X = dut.GetOutputPort("X_WF").Eval(dut_context)
     expected = plant.GetFrameByName("tool").CalcPoseInWorld(context)
     # the tool frame is offset from its body: a wrong offset would show here
-    assert np.linalg.norm(
-        expected.translation()
-        - plant.GetFrameByName("tool").body().EvalPoseInWorld(context).translation()
-    ) > 0.01
+    assert (
+        np.linalg.norm(
+            expected.translation()
+            - plant.GetFrameByName("tool").body().EvalPoseInWorld(context).translation()
+        )
+        > 0.01
+    )
     np.testing.assert_allclose(X.GetAsMatrix4(), expected.GetAsMatrix4(), atol=1e-12)
