@@ -44,6 +44,7 @@ __all__ = [
     "null_space_projector",
     "operational_space_inertia",
     "orientation_error",
+    "pose_to_q",
     "rotation_to_6d",
     "skew",
     "task_coriolis_centrifugal",
@@ -450,3 +451,15 @@ def task_space_dynamics(
         rcond=rcond,
         on_singular=on_singular,
     )
+
+
+def pose_to_q(plant, values_deg_or_m) -> np.ndarray:
+    """Converts a pose in degrees (revolute) / metres (prismatic) to q."""
+    values = np.asarray(values_deg_or_m, dtype=float).copy()
+    for index in plant.GetJointIndices():
+        joint = plant.get_joint(index)
+        if joint.num_positions() != 1:
+            continue
+        if joint.type_name() in ("revolute", "continuous"):
+            values[joint.position_start()] = np.deg2rad(values[joint.position_start()])
+    return values

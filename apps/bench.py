@@ -124,10 +124,10 @@ def bench(count: int = 2000, scenarios: bool = True) -> dict:
             "ratio_median": osf["median_us"] / idc["median_us"],
         }
     report["target"] = "OSF update <= 100 us median for 9 joints"
-    from opspace.analysis.identification import identify
+    from opspace.apps.identify import identify_robot
 
     start = time.perf_counter()
-    identify("puma560")
+    identify_robot("puma560")
     report["identify_puma560_s"] = time.perf_counter() - start
     if scenarios:
         report["scenarios"] = bench_scenarios(

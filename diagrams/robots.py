@@ -13,6 +13,7 @@ import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
+from opspace.analysis.task_space import pose_to_q
 from opspace.models import add_package, model_url
 
 
@@ -84,18 +85,6 @@ class RobotSpec:
                 f"values but the model has {plant.num_positions()} positions"
             )
         return pose_to_q(plant, values)
-
-
-def pose_to_q(plant: MultibodyPlant, values_deg_or_m) -> np.ndarray:
-    """Converts a pose in degrees (revolute) / metres (prismatic) to q."""
-    values = np.asarray(values_deg_or_m, dtype=float).copy()
-    for index in plant.GetJointIndices():
-        joint = plant.get_joint(index)
-        if joint.num_positions() != 1:
-            continue
-        if joint.type_name() in ("revolute", "continuous"):
-            values[joint.position_start()] = np.deg2rad(values[joint.position_start()])
-    return values
 
 
 _PUMA_FRAMES = (

@@ -51,3 +51,11 @@ def puma_tool():
 @pytest.fixture(scope="session")
 def puma_xr4000():
     return make_robot_plant("puma560_xr4000")
+
+
+def make_identifier(robot: str, seed: int = 0):
+    """The chapter-4 analysis object of a robot of opspace.diagrams.robots."""
+    from opspace.analysis.identification import Identifier
+    from opspace.diagrams.robots import get_robot
+
+    return Identifier(get_robot(robot), make_robot_plant(robot), seed=seed)

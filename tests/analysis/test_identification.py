@@ -5,15 +5,16 @@ import pytest
 
 from opspace.analysis.identification import (
     THESIS_STATEMENTS,
-    Identifier,
     check_statements,
     completeness_check,
     find_conditions,
-    identify,
     singular_directions,
     singular_region_fraction,
     svd_at,
 )
+from opspace.apps.identify import identify_robot
+
+from conftest import make_identifier
 
 A2, A3, D4 = 0.4318, -0.0203, 0.4331
 
@@ -45,11 +46,11 @@ def _proportional(f, g, ident, samples=20):
 
 @pytest.fixture(scope="module")
 def puma_report():
-    return identify("puma560")
+    return identify_robot("puma560")
 
 
 def test_puma_has_exactly_the_three_factors_of_eq_4_2():
-    ident = Identifier("puma560")
+    ident = make_identifier("puma560")
     conditions, _ = find_conditions(ident)
     assert len(conditions) == 3
     expected = [
@@ -117,7 +118,7 @@ def test_puma_head_lock_svd_values_and_direction(puma_report):
 
 
 def test_planar_two_link_svd_of_eq_4_24_and_4_25():
-    ident = Identifier("planar2r")
+    ident = make_identifier("planar2r")
     conditions, _ = find_conditions(ident)
     assert [c.text for c in conditions] == ["s2"]
     V_printed = np.array([[0.9363, -0.3511], [0.3511, 0.9363]])
@@ -139,14 +140,14 @@ def test_redundant_planar_arms():
     vanishes only where l1 + q2 = 0 and c3 = 0, outside the slider's range
     [-0.5, 0.5] m, so no family within the limits. Checked against σ_min
     of J over a uniform sample too."""
-    rrr = identify("planar3r")
+    rrr = identify_robot("planar3r")
     assert [(f.name, f.rank_drop) for f in rrr.families] == [
         ("l2*s2 + l3*s23 = 0 ∧ s3 = 0", 1)
     ]
     assert all(abs(v) < 1e-6 for v in rrr.families[0].sample_q_deg[1:])
-    rpr = identify("planar_rpr")
+    rpr = identify_robot("planar_rpr")
     assert rpr.families == []
-    ident = Identifier("planar_rpr", seed=9)
+    ident = make_identifier("planar_rpr", seed=9)
     sigma_min = min(
         np.linalg.svd(ident.task_J(ident.random_q()), compute_uv=False)[-1]
         for _ in range(2000)
@@ -161,12 +162,12 @@ def test_exit_share_planar_closed_form_and_puma_wrist_zero():
     null motion is joint 4 against joint 6, which keeps s5 = 0: share 0."""
     from opspace.analysis.identification import exit_share
 
-    planar = Identifier("planar2r")
+    planar = make_identifier("planar2r")
     (s2,) = find_conditions(planar)[0]
     for q1 in (0.0, 0.7, 2.6):
         share = exit_share(planar, [s2], np.array([q1, 0.0]))
         assert share == pytest.approx(8.0 / np.sqrt(73.0), abs=1e-9)
-    puma = Identifier("puma560", seed=4)
+    puma = make_identifier("puma560", seed=4)
     conditions, _ = find_conditions(puma)
     s5 = _by_text(conditions, "s5")
     elbow = _by_text(conditions, "a3*s3 - d4*c3")
@@ -183,7 +184,7 @@ def test_exit_share_planar_closed_form_and_puma_wrist_zero():
 
 @pytest.fixture(scope="module")
 def pa10():
-    ident = Identifier("pa10", seed=3)
+    ident = make_identifier("pa10", seed=3)
     conditions, _ = find_conditions(ident)
     return ident, conditions
 
@@ -250,7 +251,7 @@ def test_thesis_direction_check_rejects_a_wrong_direction():
 
     def lost_at(robot, fixed, directions):
         st = ThesisStatement("probe", "-", fixed, 1, directions=directions)
-        (check,) = check_statements(Identifier(robot), [st], samples=10)
+        (check,) = check_statements(make_identifier(robot), [st], samples=10)
         return [d["lost_at"] for d in check["directions"]]
 
     x1, y1 = ("translation", "x", "link1"), ("translation", "y", "link1")
@@ -263,7 +264,9 @@ def test_thesis_direction_check_rejects_a_wrong_direction():
 
 @pytest.mark.parametrize("robot", ["puma560", "puma7", "planar2r"])
 def test_thesis_statement_checks_agree_elsewhere(robot):
-    checks = check_statements(Identifier(robot), THESIS_STATEMENTS[robot], samples=10)
+    checks = check_statements(
+        make_identifier(robot), THESIS_STATEMENTS[robot], samples=10
+    )
     assert checks and all(c["agrees"] for c in checks), checks
 
 
@@ -279,7 +282,7 @@ def test_pa10_elbow_alone_is_singular_but_s2_alone_is_not(pa10):
 
 
 def test_puma7_completeness_check_finds_the_coupled_singularity():
-    ident = Identifier("puma7")
+    ident = make_identifier("puma7")
     conditions, _ = find_conditions(ident)
     check = completeness_check(ident, conditions)
     assert check.wrist_factor == "s6"
@@ -299,13 +302,13 @@ def test_puma7_completeness_check_finds_the_coupled_singularity():
 
 @pytest.fixture(scope="module")
 def xr4000():
-    ident = Identifier("puma560_xr4000", seed=5)
+    ident = make_identifier("puma560_xr4000", seed=5)
     conditions, _ = find_conditions(ident)
     return ident, conditions
 
 
 def test_xr4000_position_singularity_q5_minus_90_and_q56_plus_2_68(xr4000):
-    from opspace.analysis.identification import _fixed_joints
+    from opspace.analysis.identification import fixed_joints as _fixed_joints
 
     ident, conditions = xr4000
     family = [
@@ -339,7 +342,7 @@ def test_xr4000_orientation_singularity_s7_s8_s56(xr4000):
 
 def test_the_base_shrinks_the_singular_part_of_the_joint_space(xr4000):
     ident_xr, conditions_xr = xr4000
-    ident_puma = Identifier("puma560")
+    ident_puma = make_identifier("puma560")
     conditions_puma, _ = find_conditions(ident_puma)
     puma = singular_region_fraction(ident_puma, [[c] for c in conditions_puma])
     xr = singular_region_fraction(
@@ -412,9 +415,9 @@ def test_prune_drops_a_set_whose_branches_lie_in_simpler_families():
     drop-2 branch (the arm straight up, inside A ∧ H ∧ E = 0, E = a4 s4 - d5 c4)
     and a drop-1 branch (inside the head H = 0). Labelled drop 2 when its
     first samples fell on the first branch, it must still go."""
-    from opspace.analysis.identification import _prune
+    from opspace.analysis.identification.families import _prune
 
-    ident = Identifier("puma7", seed=0)
+    ident = make_identifier("puma7", seed=0)
     conditions, _ = find_conditions(ident)
     A = _by_text(conditions, "a3*s3 + a4*s34 - d5*c34")
     H = _by_text(conditions, "a2*c2 + a3*c23 + a4*c234 + d5*s234")

@@ -3,13 +3,15 @@
 import numpy as np
 import pytest
 
-from opspace.analysis.identification import Identifier, find_conditions
+from opspace.analysis.identification import find_conditions
+
+from conftest import make_identifier
 
 
 @pytest.mark.parametrize("robot", ["puma560", "pa10", "puma560_xr4000"])
 def test_symbolic_wrist_jacobian_equals_drakes(robot):
     """The sympy J of the wrist point, evaluated, is Drake's numeric J."""
-    ident = Identifier(robot, seed=5)
+    ident = make_identifier(robot, seed=5)
     entries = ident.chain.lambdify_system(list(ident.J_sym))[0]
     for _ in range(10):
         q = ident.random_q()
@@ -22,7 +24,7 @@ def test_condition_system_jacobian_is_the_derivative(robot):
     """The analytic dF/dq that the least-squares solve uses, against central
     differences, for every factor of the robot at once (revolute and
     prismatic joints)."""
-    ident = Identifier(robot, seed=6)
+    ident = make_identifier(robot, seed=6)
     conditions, _ = find_conditions(ident)
     F, dF = ident.chain.lambdify_system([c.expr for c in conditions])
     h = 1e-6

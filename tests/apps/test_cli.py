@@ -102,12 +102,12 @@ def test_the_report_in_docs_is_the_current_one(robot):
     (but for the timing in its first line)."""
     from pathlib import Path
 
-    from opspace.analysis.identification import identify
-    from opspace.apps.identify import format_report
+    from opspace.analysis.identification import format_report
+    from opspace.apps.identify import identify_robot
 
     path = Path(__file__).resolve().parents[2] / "docs" / "reports"
     saved = (path / f"identify_{robot}.txt").read_text().splitlines()
-    current = format_report(identify(robot)).splitlines()
+    current = format_report(identify_robot(robot)).splitlines()
     assert saved[0].split("  [")[0] == current[0]
     assert saved[1:] == current[1:], (
         f"regenerate: opspace identify {robot} > docs/reports/identify_{robot}.txt"
