@@ -133,7 +133,20 @@ def bench(count: int = 2000, scenarios: bool = True) -> dict:
         report["scenarios"] = bench_scenarios(
             {"free_motion": 2.0, "force_steps_fixed_base": 1.0}
         )
+        report["cost_map"] = bench_cost_map(
+            {"free_motion": 2.0, "force_steps_fixed_base": 1.0}
+        )
     return report
+
+
+def bench_cost_map(durations: dict) -> dict:
+    from opspace.apps.cost_map import cost_map
+    from opspace.diagrams.scenario import load_scenario
+
+    return {
+        name: cost_map(load_scenario(name), duration)
+        for name, duration in durations.items()
+    }
 
 
 def format_report(report: dict) -> str:
@@ -161,6 +174,12 @@ def format_report(report: dict) -> str:
                 f"  {name:<26} {entry['simulated_s']:.1f} s simulated, "
                 f"real-time factor {entry['real_time_factor']:.2f}"
             )
+    if "cost_map" in report:
+        from opspace.apps.cost_map import format_cost_map
+
+        lines.append("where the time goes (wall µs per simulated ms)")
+        for name, entry in report["cost_map"].items():
+            lines.extend(format_cost_map(name, entry))
     return "\n".join(lines)
 
 
