@@ -154,3 +154,50 @@ def tool_normal_angle_max_deg(R_WT, normals_W, in_contact) -> float | None:
         if c
     ]
     return float(max(angles)) if angles else None
+
+
+def handler_figures(t, s, thresholds, inside, e_p_T, e_o_T, window=0.05) -> dict:
+    """The singularity handler's figures (docs/metrics.md).
+
+    Args:
+        t: N sample times [s].
+        s: k × N factor values s_i(q).
+        thresholds: k thresholds s0_i.
+        inside: k × N region membership (0/1, the handler's, with its
+            hysteresis).
+        e_p_T, e_o_T: 3 × N position [m] and orientation [rad] errors.
+        window: how long after a region exit the error jump is read [s].
+
+    Returns:
+        final_position_error_m, final_orientation_error_rad (the last
+        sample); singular_region_time_s (time inside any region);
+        region_boundary_crossings (how often |s_i| crosses s0_i, summed over
+        the singularities); exit_error_jump_m (the largest
+        |e_p(t) − e_p(t_exit)| within ``window`` after an exit, 0 without
+        exits); exits (their count).
+    """
+    t = np.asarray(t, float)
+    s = np.atleast_2d(np.asarray(s, float))
+    inside = np.atleast_2d(np.asarray(inside, float)) > 0.5
+    dt = np.diff(t, append=t[-1]) if t.size else t
+    crossings = 0
+    for row, s0 in zip(s, thresholds, strict=True):
+        outside = np.abs(row) > s0
+        crossings += int(np.count_nonzero(outside[1:] != outside[:-1]))
+    jump = 0.0
+    exits = 0
+    for row in inside:
+        for k in np.nonzero(row[:-1] & ~row[1:])[0] + 1:
+            exits += 1
+            after = (t > t[k]) & (t <= t[k] + window)
+            if after.any():
+                d = np.linalg.norm(e_p_T[:, after] - e_p_T[:, [k]], axis=0)
+                jump = max(jump, float(d.max()))
+    return {
+        "final_position_error_m": float(np.linalg.norm(e_p_T[:, -1])),
+        "final_orientation_error_rad": float(np.linalg.norm(e_o_T[:, -1])),
+        "singular_region_time_s": float(np.sum(dt[inside.any(axis=0)])),
+        "region_boundary_crossings": crossings,
+        "exit_error_jump_m": jump,
+        "region_exits": exits,
+    }

@@ -5,7 +5,10 @@ With the task specification Ω, Ω̄ (2.14-2.16) and the command accelerations
 f*_motion (2.2), f*_force (2.8):
 
     f = Λ Ω f*_motion + μ + p + Λ Ω̄ f*_force - Ω̄ f_sensor        (2.11-2.13)
-    τ = Jᵀ f + Nᵀ τ0,   N = I - J̄ J                               (2.1)
+    τ = Jᵀ f + Nᵀ (τ0 + b + g),   N = I - J̄ J                     (2.1)
+
+(Nᵀ (b + g) vanishes for the square J of the thesis's 6-DoF task; see
+:func:`compute_osf`.)
     δq = J̄ δx + N δq0                                             (Table 8.1)
 
 Two hooks let later chapters change the task without touching the law:
@@ -76,10 +79,15 @@ class TaskReduction:
     Attributes:
         R_SW: 6×6 orthogonal matrix taking world-expressed task rows into S.
         keep: six flags, True for the rows of S that stay in the task.
+        weight: 1 applies the reduction; 0 < w < 1 blends the torques of
+            the reduced and the full law, w τ_reduced + (1 − w) τ_full (a
+            band outside the singular region, where J still has full rank;
+            see ``opspace.analysis.singularity_handling.blend_weight``).
     """
 
     R_SW: np.ndarray
     keep: np.ndarray
+    weight: float = 1.0
 
     def __post_init__(self):
         R = np.asarray(self.R_SW, dtype=float)
@@ -173,7 +181,7 @@ def compute_osf(
     rcond: float = 1e-12,
     on_singular: str = "raise",
 ) -> OsfResult:
-    """τ = Jᵀ (Λ f* + μ + p + f_ff) + Nᵀ τ0 and δq = J̄ δx + N δq0.
+    """τ = Jᵀ (Λ f* + μ + p + f_ff) + Nᵀ (τ0 + b + g) and δq = J̄ δx + N δq0.
 
     Args:
         J: 6×n task Jacobian [v; ω] in W.
@@ -188,6 +196,23 @@ def compute_osf(
         virtual: virtual joints to append (ch. 7).
         rcond, on_singular: passed to :func:`operational_space_inertia`.
     """
+    if reduction is not None and reduction.weight < 1.0:
+        args = (J, Jdot_v, A, b, g, f_star, f_feedforward, tau0, dx, dq0)
+        options = dict(virtual=virtual, rcond=rcond, on_singular=on_singular)
+        full = compute_osf(*args, **options)
+        if reduction.weight <= 0.0:
+            return full
+        reduced = compute_osf(
+            *args, reduction=TaskReduction(reduction.R_SW, reduction.keep), **options
+        )
+        w = reduction.weight
+        for name in ("tau", "tau_virtual", "dq", "dq_virtual"):
+            setattr(
+                reduced,
+                name,
+                w * getattr(reduced, name) + (1 - w) * getattr(full, name),
+            )
+        return reduced
     n = A.shape[0]
     m = J.shape[0]
     dx = np.zeros(m) if dx is None else np.asarray(dx, dtype=float)
@@ -214,9 +239,17 @@ def compute_osf(
     # μ + p = J̄ᵀ (b + g) - Λ J̇q̇ (2.5), so (2.11-2.13) reads
     # f = Λ (f* - J̇q̇) + J̄ᵀ (b + g) + f_ff.
     f = Lambda @ (f_star - Jdot_v) + Jbar.T @ (b + g) + f_feedforward
-    # τ = Jᵀ f + Nᵀ τ0 (2.1) and δq = J̄ δx + N δq0 (Table 8.1), with
-    # N = I - J̄ J applied without forming it: Nᵀ τ0 = τ0 - Jᵀ (J̄ᵀ τ0).
-    tau_all = J.T @ (f - Jbar.T @ tau0) + tau0
+    # τ = Jᵀ f + Nᵀ (τ0 + b + g) (2.1) and δq = J̄ δx + N δq0 (Table 8.1),
+    # with N = I - J̄ J applied without forming it: Nᵀ x = x - Jᵀ (J̄ᵀ x).
+    # Nᵀ (b + g) is the null-space share of the Coriolis and gravity
+    # compensation: zero for a square J of full rank (Jᵀ J̄ᵀ = I, the thesis's
+    # case), but a task with fewer rows than joints (a reduced task in a
+    # singular region, virtual joints) otherwise sags in its null space under
+    # gravity (measured: 1.6 mm of drift through the wrist region with the
+    # exact model, docs/handler.md). Then Jᵀ f + Nᵀ (b + g) =
+    # Jᵀ (Λ (f* - J̇q̇) + f_ff) + b + g.
+    bg = b + g
+    tau_all = J.T @ (f - Jbar.T @ (tau0 + bg)) + tau0 + bg
     dq_all = Jbar @ (dx - J @ dq0) + dq0
     return OsfResult(
         tau=tau_all[:n],

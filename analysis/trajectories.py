@@ -15,6 +15,10 @@ X_WT_d (a RigidTransform), V_WT_d and A_WT_d, both 6-vectors in the thesis's
   orientation.
 * :class:`Sinusoid`: p(t) = p0 + A sin(2π f t + φ) per axis; fixed
   orientation.
+* :class:`QuinticBoundary`: from any pose, twist and acceleration to
+  another in a given time (the re-planned trajectory of §6.3.3).
+* :class:`JointSpacePath`: the task path a joint-space quintic traces
+  (feasible through singularities by construction).
 """
 
 from __future__ import annotations
@@ -28,9 +32,12 @@ from pydrake.math import RigidTransform, RotationMatrix
 __all__ = [
     "Ellipse",
     "Hold",
+    "JointSpacePath",
+    "QuinticBoundary",
     "QuinticPointToPoint",
     "Sinusoid",
     "TaskSample",
+    "quintic_coefficients",
     "quintic_scaling",
 ]
 
@@ -100,6 +107,11 @@ class QuinticPointToPoint:
         angle_axis = R_rel.ToAngleAxis()
         self._theta = angle_axis.angle()
         self._k_W = angle_axis.axis()  # axis in the world
+
+    @property
+    def end_time(self) -> float:
+        """When the motion reaches X_WT_end [s]."""
+        return self.start_time + self.duration
 
     def evaluate(self, t: float) -> TaskSample:
         tau = (t - self.start_time) / self.duration
@@ -209,4 +221,181 @@ class Sinusoid:
             RigidTransform(self.X_center.rotation(), p),
             np.concatenate([v, np.zeros(3)]),
             np.concatenate([a, np.zeros(3)]),
+        )
+
+
+def quintic_coefficients(x0, v0, a0, x1, v1, a1, T: float) -> np.ndarray:
+    """Coefficients c (6 × d, lowest power first) of the quintic x(τ) that
+    meets position, velocity and acceleration at τ = 0 and τ = T, per
+    component (d components)."""
+    x0, v0, a0, x1, v1, a1 = (np.atleast_1d(np.asarray(v, float))
+                              for v in (x0, v0, a0, x1, v1, a1))  # fmt: skip
+    T2, T3, T4, T5 = T**2, T**3, T**4, T**5
+    c0, c1, c2 = x0, v0, a0 / 2.0
+    # The three end conditions, solved in closed form.
+    h = x1 - (c0 + c1 * T + c2 * T2)
+    dv = v1 - (c1 + 2.0 * c2 * T)
+    da = a1 - 2.0 * c2
+    c3 = (10.0 * h - 4.0 * dv * T + 0.5 * da * T2) / T3
+    c4 = (-15.0 * h + 7.0 * dv * T - da * T2) / T4
+    c5 = (6.0 * h - 3.0 * dv * T + 0.5 * da * T2) / T5
+    return np.vstack([c0, c1, c2, c3, c4, c5])
+
+
+def _polynomial(c: np.ndarray, tau: float) -> tuple[np.ndarray, ...]:
+    """Value, first and second derivative of the quintic ``c`` at τ."""
+    powers = tau ** np.arange(6)
+    d1 = np.array([0, 1, 2 * tau, 3 * tau**2, 4 * tau**3, 5 * tau**4])
+    d2 = np.array([0, 0, 2, 6 * tau, 12 * tau**2, 20 * tau**3])
+    return powers @ c, d1 @ c, d2 @ c
+
+
+def _exp_so3(theta: np.ndarray) -> np.ndarray:
+    angle = float(np.linalg.norm(theta))
+    if angle < 1e-12:
+        return np.eye(3)
+    return AngleAxis(angle, theta / angle).rotation()
+
+
+def _left_jacobian_so3(theta: np.ndarray) -> np.ndarray:
+    """J_l(θ): ω = J_l(θ) θ̇ for R(t) = exp([θ(t)]) R0 (ω in the frame R0 is
+    expressed in)."""
+    angle = float(np.linalg.norm(theta))
+    K = np.array(
+        [[0.0, -theta[2], theta[1]], [theta[2], 0.0, -theta[0]],
+         [-theta[1], theta[0], 0.0]]
+    )  # fmt: skip
+    if angle < 1e-6:
+        return np.eye(3) + 0.5 * K + K @ K / 6.0
+    a2 = angle**2
+    return (
+        np.eye(3)
+        + (1.0 - np.cos(angle)) / a2 * K
+        + (angle - np.sin(angle)) / (a2 * angle) * K @ K
+    )
+
+
+class QuinticBoundary:
+    """A task-space quintic from a pose, twist and acceleration at
+    ``start_time`` to another at ``end_time`` (the re-planned trajectory of
+    §6.3.3: from the current state to the original goal in the remaining
+    time). Outside [start_time, end_time] it holds the nearer end's pose
+    with zero twist (a caller that rejoins a moving trajectory switches
+    back to it at ``end_time``).
+
+    The position is a quintic per world axis. The orientation is
+    R(t) = exp([θ(t)]) R0 with θ(t) a quintic 3-vector from 0 to the
+    rotation vector of R1 R0ᵀ; its boundary rates follow from
+    ω = J_l(θ) θ̇ (the left Jacobian of SO(3)), so that the twist is met
+    exactly at both ends; the angular acceleration is J_l θ̈ + J̇_l θ̇,
+    with J̇_l θ̇ by a central difference of ω.
+
+    Args:
+        X_start, V_start, A_start: pose, [v; ω] and [v̇; ω̇] in W at the start.
+        X_end, V_end, A_end: the same at the end.
+        start_time, end_time: [s], end_time > start_time.
+    """
+
+    def __init__(self, X_start, V_start, A_start, X_end, V_end, A_end,
+                 start_time: float, end_time: float):  # fmt: skip
+        if not end_time > start_time:
+            raise ValueError(
+                f"end_time must be after start_time, got {start_time}, {end_time}"
+            )
+        self.X_start, self.X_end = X_start, X_end
+        self.start_time, self.end_time = float(start_time), float(end_time)
+        T = self.end_time - self.start_time
+        self._T = T
+        V0, A0 = np.asarray(V_start, float), np.asarray(A_start, float)
+        V1, A1 = np.asarray(V_end, float), np.asarray(A_end, float)
+        self._cp = quintic_coefficients(
+            X_start.translation(), V0[:3], A0[:3],
+            X_end.translation(), V1[:3], A1[:3], T,
+        )  # fmt: skip
+        self._R0 = X_start.rotation().matrix()
+        R_rel = X_end.rotation().matrix() @ self._R0.T
+        aa = RotationMatrix(R_rel).ToAngleAxis()
+        theta1 = aa.angle() * aa.axis()
+        # θ̇ at the ends from ω = J_l θ̇ (θ(0) = 0: J_l = I).
+        Jl1 = _left_jacobian_so3(theta1)
+        thetadot1 = np.linalg.solve(Jl1, V1[3:])
+        self._cr = quintic_coefficients(
+            np.zeros(3), V0[3:], A0[3:], theta1, thetadot1, np.zeros(3), T
+        )
+
+    def _rotation(self, tau: float):
+        theta, thetadot, thetaddot = _polynomial(self._cr, tau)
+        R = _exp_so3(theta) @ self._R0
+        omega = _left_jacobian_so3(theta) @ thetadot
+        return R, omega, theta, thetadot, thetaddot
+
+    def evaluate(self, t: float) -> TaskSample:
+        tau = min(max(t - self.start_time, 0.0), self._T)
+        p, v, a = _polynomial(self._cp, tau)
+        R, omega, theta, thetadot, thetaddot = self._rotation(tau)
+        h = 1e-5
+        if 0.0 < tau < self._T:
+            w_plus = self._rotation(min(tau + h, self._T))[1]
+            w_minus = self._rotation(max(tau - h, 0.0))[1]
+            alpha = (w_plus - w_minus) / (min(tau + h, self._T) - max(tau - h, 0.0))
+        else:
+            alpha = _left_jacobian_so3(theta) @ thetaddot
+        if t < self.start_time or t > self.end_time:
+            v, a = np.zeros(3), np.zeros(3)
+            omega, alpha = np.zeros(3), np.zeros(3)
+        return TaskSample(
+            RigidTransform(RotationMatrix(R), p),
+            np.concatenate([v, omega]),
+            np.concatenate([a, alpha]),
+        )
+
+
+class JointSpacePath:
+    """The task reference that a joint-space quintic q(t) from q_start to
+    q_end traces: X_WT_d = FK(q(t)), V = J q̇, A = J q̈ + J̇q̇. A path made
+    this way is feasible by construction, also where it crosses a
+    singularity (the thesis's "feasible path", §5.4.3).
+
+    Args:
+        plant: a MultibodyPlant of the robot (its own context is used).
+        frame_name: the operational frame T.
+        q_start, q_end: [rad, m].
+        duration, start_time: [s].
+    """
+
+    def __init__(self, plant, frame_name, q_start, q_end, duration, start_time=0.0):
+        from opspace.analysis import task_space as ts
+
+        if not duration > 0.0:
+            raise ValueError(f"duration must be > 0, got {duration}")
+        self._ts = ts
+        self._plant = plant
+        self._context = plant.CreateDefaultContext()
+        self._frame = plant.GetFrameByName(frame_name)
+        self.q_start = np.asarray(q_start, float)
+        self.q_end = np.asarray(q_end, float)
+        self.duration, self.start_time = float(duration), float(start_time)
+        self.X_end = self._pose(self.q_end)
+
+    @property
+    def end_time(self) -> float:
+        return self.start_time + self.duration
+
+    def _pose(self, q) -> RigidTransform:
+        self._plant.SetPositions(self._context, q)
+        return self._frame.CalcPoseInWorld(self._context)
+
+    def evaluate(self, t: float) -> TaskSample:
+        s, ds, dds = quintic_scaling((t - self.start_time) / self.duration)
+        dq = self.q_end - self.q_start
+        q = self.q_start + s * dq
+        qd = ds / self.duration * dq
+        qdd = dds / self.duration**2 * dq
+        plant, context, ts = self._plant, self._context, self._ts
+        plant.SetPositions(context, q)
+        plant.SetVelocities(context, qd)
+        J = ts.jacobian(plant, context, self._frame)
+        Jdot_v = ts.jacobian_dot_times_v(plant, context, self._frame)
+        return TaskSample(
+            self._frame.CalcPoseInWorld(context), J @ qd, J @ qdd + Jdot_v
         )

@@ -79,3 +79,24 @@ def plot_torques(out: Path, t, tau, limits, names, title) -> Path:
     plots[0, 0].set_title(f"{title}: commanded torques (dotted: effort limits)")
     plots[-1, 0].set_xlabel("time [s]")
     return _save(fig, out / "torques.png")
+
+
+def plot_singularities(out: Path, t, s, thresholds, inside, names, title) -> Path:
+    """s_i(q) with ±s0_i (dashed) and the region membership (shaded)."""
+    fig, plots = plt.subplots(
+        len(names), 1, figsize=(8, 1.8 * len(names) + 0.6), sharex=True, squeeze=False
+    )
+    for a, i in zip(plots[:, 0], range(len(names)), strict=True):
+        a.plot(t, s[i], lw=1.2, label=f"s_{names[i]}(q)")
+        for sign in (1, -1):
+            a.axhline(sign * thresholds[i], color="r", lw=0.8, ls="--")
+        low, high = a.get_ylim()
+        a.fill_between(t, low, high, where=inside[i] > 0.5, color="orange",
+                       alpha=0.25, lw=0, label="in the region")  # fmt: skip
+        a.set_ylim(low, high)
+        a.set_ylabel(names[i], fontsize=9)
+        a.grid(True, alpha=0.3)
+        a.legend(loc="upper right", fontsize=8)
+    plots[0, 0].set_title(f"{title}: singularity factors (dashed: ±s0)")
+    plots[-1, 0].set_xlabel("time [s]")
+    return _save(fig, out / "singularities.png")

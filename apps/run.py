@@ -119,6 +119,12 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
     plots.plot_joint_speeds(out_dir, t, series["v"], joints, name)
     limits = diagram.stack.controller.effort_limits
     plots.plot_torques(out_dir, logs["tau_t"], logs["tau"], limits, joints, name)
+    if "s" in series:
+        singularities = scenario.singularity_handler.singularities
+        plots.plot_singularities(
+            out_dir, t, series["s"], [c.threshold for c in singularities],
+            series["inside"], [c.name for c in singularities], name,
+        )  # fmt: skip
     axes = [i for i in range(6) if scenario.controller.motion_axes[i] == 0]
     if axes:
         plots.plot_force(

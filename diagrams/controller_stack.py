@@ -31,23 +31,29 @@ Exported ports (:data:`STACK_INPUTS`, :data:`STACK_OUTPUTS`):
 ``reference.V_WT_desired``       out: [v; ω] in W
 ``reference.A_WT_desired``       out: [v̇; ω̇] in W
 ``reference.F_desired``          out: [f; m] in T, on the environment
+``handler.diagnostics``          out (with a handler): s_i, membership, ...
 ================================ =============================================
+
+The ``reference.*`` outputs are what the controller tracks: the handler's
+re-planned reference where it has one.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import BodyIndex, SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 
-from opspace.diagrams.robots import make_robot_plant
-from opspace.diagrams.scenario import Scenario, ScenarioError
+from opspace.diagrams.robots import get_robot, make_robot_plant
+from opspace.diagrams.scenario import ReferenceStart, Scenario, ScenarioError
 from opspace.systems.force_reference import ForceReference
 from opspace.systems.operational_space_controller import (
     OperationalSpaceController,
 )
+from opspace.systems.singularity_handler import SingularityHandler
 from opspace.systems.task_trajectory import TaskTrajectory
 
 STACK_INPUTS = ("robot.state", "ft_sensor.wrench_measured")
@@ -70,6 +76,7 @@ class ControllerStack:
     controller: OperationalSpaceController
     trajectory: TaskTrajectory
     force_reference: ForceReference
+    handler: SingularityHandler | None = None
 
 
 def controller_model(scenario: Scenario):
@@ -93,9 +100,13 @@ def controller_model(scenario: Scenario):
     return plant, context
 
 
-def _add_references(builder, scenario: Scenario, X_WT0: RigidTransform):
+def _add_references(builder, scenario: Scenario, X_WT0: RigidTransform, q0):
+    start = ReferenceStart(
+        X_WT0, q0, make_robot_plant(scenario.robot),
+        scenario.controller.operational_frame,
+    )  # fmt: skip
     trajectory = builder.AddNamedSystem(
-        "task_trajectory", TaskTrajectory(scenario.trajectory.make(X_WT0))
+        "task_trajectory", TaskTrajectory(scenario.trajectory.make(start))
     )
     force_reference = builder.AddNamedSystem(
         "force_reference",
@@ -104,8 +115,44 @@ def _add_references(builder, scenario: Scenario, X_WT0: RigidTransform):
     return trajectory, force_reference
 
 
-def _add_controller(builder, scenario: Scenario, trajectory, force_reference):
-    plant, context = controller_model(scenario)
+@functools.cache
+def robot_factors(robot: str):
+    """The factors of det J that ``opspace identify`` finds for ``robot``:
+    their texts and two functions of q, all values and their gradients."""
+    from opspace.analysis.identification import Identifier, find_conditions
+
+    ident = Identifier(get_robot(robot), make_robot_plant(robot))
+    conditions, _ = find_conditions(ident)
+    value, jacobian = ident.chain.lambdify_system([c.expr for c in conditions])
+    return [c.text for c in conditions], value, jacobian
+
+
+def _add_handler(builder, scenario: Scenario, trajectory, model):
+    """The singularity handler (ch. 5–6) between the references and the
+    controller, when the scenario configures one."""
+    plant, context = model
+    spec = get_robot(scenario.robot)
+    try:
+        handler = SingularityHandler(
+            plant,
+            scenario.singularity_handler,
+            robot_factors(scenario.robot),
+            trajectory.trajectory,
+            operational_frame=scenario.controller.operational_frame,
+            wrist_frame=spec.wrist_frame,
+            period=scenario.controller.period,
+            controller_context=context,
+        )
+    except ValueError as error:
+        raise ScenarioError(str(error)) from None
+    builder.AddNamedSystem("singularity_handler", handler)
+    for name in ("X_WT_desired", "V_WT_desired", "A_WT_desired"):
+        builder.Connect(trajectory.GetOutputPort(name), handler.GetInputPort(name))
+    return handler
+
+
+def _add_controller(builder, scenario: Scenario, reference, force_reference, model):
+    plant, context = model
     try:
         controller = OperationalSpaceController(
             plant, scenario.controller, controller_context=context
@@ -114,7 +161,7 @@ def _add_controller(builder, scenario: Scenario, trajectory, force_reference):
         raise ScenarioError(str(error)) from None
     builder.AddNamedSystem("controller", controller)
     for name in ("X_WT_desired", "V_WT_desired", "A_WT_desired"):
-        builder.Connect(trajectory.GetOutputPort(name), controller.GetInputPort(name))
+        builder.Connect(reference.GetOutputPort(name), controller.GetInputPort(name))
     builder.Connect(
         force_reference.GetOutputPort("F_desired"),
         controller.GetInputPort("F_desired"),
@@ -122,28 +169,45 @@ def _add_controller(builder, scenario: Scenario, trajectory, force_reference):
     return controller
 
 
-def make_controller_stack(scenario: Scenario, X_WT0: RigidTransform) -> ControllerStack:
-    """The controller stack of ``scenario`` (see the module docstring); X_WT0
-    is the tool's initial pose, where the references start.
+def make_controller_stack(
+    scenario: Scenario, X_WT0: RigidTransform, q0
+) -> ControllerStack:
+    """The controller stack of ``scenario`` (see the module docstring); q0
+    and X_WT0 are the robot's initial configuration and the tool's pose
+    there, where the references start.
 
     Raises:
         ScenarioError: a controller setting that does not fit the robot.
     """
     builder = DiagramBuilder()
-    trajectory, force_reference = _add_references(builder, scenario, X_WT0)
-    controller = _add_controller(builder, scenario, trajectory, force_reference)
+    trajectory, force_reference = _add_references(builder, scenario, X_WT0, q0)
+    model = controller_model(scenario)
+    reference, handler = trajectory, None
+    if scenario.singularity_handler is not None:
+        handler = reference = _add_handler(builder, scenario, trajectory, model)
+    controller = _add_controller(builder, scenario, reference, force_reference, model)
+    if handler is not None:
+        for name in ("task_reduction", "tau0"):
+            builder.Connect(handler.GetOutputPort(name), controller.GetInputPort(name))
 
     builder.ExportInput(controller.GetInputPort("estimated_state"), "robot.state")
+    if handler is not None:
+        builder.ConnectInput("robot.state", handler.GetInputPort("estimated_state"))
     builder.ExportInput(
         controller.GetInputPort("wrench_measured"), "ft_sensor.wrench_measured"
     )
+    outputs = [
+        (reference.GetOutputPort("X_WT_desired"), "reference.X_WT_desired"),
+        (reference.GetOutputPort("V_WT_desired"), "reference.V_WT_desired"),
+        (reference.GetOutputPort("A_WT_desired"), "reference.A_WT_desired"),
+    ]
+    if handler is not None:
+        outputs.append((handler.GetOutputPort("diagnostics"), "handler.diagnostics"))
     for port, name in (
         (controller.GetOutputPort("generalized_force"), "robot.actuation"),
         (controller.GetOutputPort("diagnostics"), "controller.diagnostics"),
         (controller.GetOutputPort("velocity_command"), "controller.velocity_command"),
-        (trajectory.GetOutputPort("X_WT_desired"), "reference.X_WT_desired"),
-        (trajectory.GetOutputPort("V_WT_desired"), "reference.V_WT_desired"),
-        (trajectory.GetOutputPort("A_WT_desired"), "reference.A_WT_desired"),
+        *outputs,
         (force_reference.GetOutputPort("F_desired"), "reference.F_desired"),
     ):
         builder.ExportOutput(port, name)
@@ -154,4 +218,5 @@ def make_controller_stack(scenario: Scenario, X_WT0: RigidTransform) -> Controll
         controller=controller,
         trajectory=trajectory,
         force_reference=force_reference,
+        handler=handler,
     )

@@ -119,6 +119,20 @@ def compute_metrics(
             metrics["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
                 R_WT, normals, in_contact
             )
+    if "handler" in logs and scenario.singularity_handler is not None:
+        singularities = scenario.singularity_handler.singularities
+        handler = logs["handler"][:, 1:]  # a state-derived output: as the plant's
+        s_values = handler[0 : 2 * len(singularities) : 2]
+        inside = handler[1 : 2 * len(singularities) : 2]
+        metrics.update(
+            mx.handler_figures(
+                t, s_values, [c.threshold for c in singularities], inside,
+                pose["e_p_T"], pose["e_o_T"],
+            )
+        )  # fmt: skip
+        series["s"] = s_values
+        series["inside"] = inside
+        series["weight"] = handler[2 * len(singularities)]
     simulated = float(t[-1]) if t.size else 0.0
     metrics["simulated_time_s"] = simulated
     metrics["real_time_factor"] = simulated / wall if wall > 0 else None

@@ -39,6 +39,8 @@ LOGGED_PORTS = (
     ("F_desired", "controller_stack", "reference.F_desired"),
     ("V_desired", "controller_stack", "reference.V_WT_desired"),
     ("wrench_true", "station", "contact.wrench_true"),
+    # optional stages: logged when the stack has them
+    ("handler", "controller_stack", "handler.diagnostics"),
 )
 
 
@@ -75,7 +77,7 @@ def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
         ScenarioError: a frame, pose or setting that does not fit the robot.
     """
     station = make_station(scenario)
-    stack = make_controller_stack(scenario, station.X_WT0)
+    stack = make_controller_stack(scenario, station.X_WT0, station.q0)
     builder = DiagramBuilder()
     builder.AddSystem(station.diagram)
     builder.AddSystem(stack.diagram)
@@ -92,6 +94,8 @@ def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
     parts = {"station": station.diagram, "controller_stack": stack.diagram}
     loggers = {}
     for log_name, part, port in LOGGED_PORTS:
+        if not parts[part].HasOutputPort(port):
+            continue
         sink = LogVectorOutput(parts[part].GetOutputPort(port), builder, period)
         sink.set_name(f"log_{log_name}")
         loggers[log_name] = sink

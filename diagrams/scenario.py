@@ -26,6 +26,7 @@ from opspace.systems.force_torque_sensor import ForceTorqueSensorConfig
 from opspace.systems.operational_space_controller import (
     OperationalSpaceControllerConfig,
 )
+from opspace.systems.singularity_handler import SingularityHandlerConfig
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "apps" / "scenarios"
 SCENARIO_SUFFIX = ".scenario.yaml"
@@ -50,6 +51,17 @@ class InitialConfig:
 # --------------------------------------------------------------------------
 
 
+@dataclass(frozen=True)
+class ReferenceStart:
+    """What a trajectory variant is made from: the robot's initial
+    configuration q0, the tool's pose there, and a plant of the robot."""
+
+    X_WT0: RigidTransform
+    q0: np.ndarray
+    plant: object
+    operational_frame: str
+
+
 @dataclass
 class Hold:
     """The tool holds its initial pose."""
@@ -57,9 +69,9 @@ class Hold:
     def validate(self, prefix: str) -> None:
         del prefix
 
-    def make(self, X_WT0: RigidTransform) -> tr.Hold:
-        """The reference, from the tool's initial pose X_WT0."""
-        return tr.Hold(X_WT0)
+    def make(self, start: ReferenceStart) -> tr.Hold:
+        """The reference, from the robot's initial state."""
+        return tr.Hold(start.X_WT0)
 
 
 @dataclass
@@ -80,8 +92,9 @@ class Quintic:
         _length(f"{prefix}.displacement", self.displacement, 3)
         _length(f"{prefix}.rotation_rpy_deg", self.rotation_rpy_deg, 3)
 
-    def make(self, X_WT0: RigidTransform) -> tr.QuinticPointToPoint:
-        """The reference, from the tool's initial pose X_WT0."""
+    def make(self, start: ReferenceStart) -> tr.QuinticPointToPoint:
+        """The reference, from the robot's initial state."""
+        X_WT0 = start.X_WT0
         R_delta = RollPitchYaw(np.deg2rad(self.rotation_rpy_deg)).ToRotationMatrix()
         X_end = RigidTransform(
             R_delta @ X_WT0.rotation(),
@@ -107,8 +120,9 @@ class Ellipse:
         _plane(f"{prefix}.plane", self.plane)
         _positive(f"{prefix}.period", self.period)
 
-    def make(self, X_WT0: RigidTransform) -> tr.Ellipse:
-        """The reference, from the tool's initial pose X_WT0."""
+    def make(self, start: ReferenceStart) -> tr.Ellipse:
+        """The reference, from the robot's initial state."""
+        X_WT0 = start.X_WT0
         u, w = _plane_axes(self.plane)
         center = RigidTransform(
             X_WT0.rotation(), X_WT0.translation() - self.semi_axes[0] * u
@@ -131,13 +145,85 @@ class Sinusoid:
         _length(f"{prefix}.amplitude", self.amplitude, 3)
         _nonnegative(f"{prefix}.frequency", self.frequency)
 
-    def make(self, X_WT0: RigidTransform) -> tr.Sinusoid:
-        """The reference, from the tool's initial pose X_WT0."""
-        return tr.Sinusoid(X_WT0, self.amplitude, self.frequency, 0.0, self.start_time)
+    def make(self, start: ReferenceStart) -> tr.Sinusoid:
+        """The reference, from the robot's initial state."""
+        return tr.Sinusoid(
+            start.X_WT0, self.amplitude, self.frequency, 0.0, self.start_time
+        )
+
+
+@dataclass
+class JointPath:
+    """The tool path that a joint-space quintic from the initial
+    configuration to `q_end` traces (feasible through singularities by
+    construction: the thesis's "feasible path", §5.4.3)."""
+
+    start_time: float = 0.0  # [s]
+    duration: float = 1.0  # [s]
+    # The end configuration [deg revolute, m prismatic], one value a joint.
+    q_end: list[float] = field(default_factory=list)
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _positive(f"{prefix}.duration", self.duration)
+        if not self.q_end:
+            raise ScenarioError(f"{prefix}.q_end needs the end configuration")
+
+    def make(self, start: ReferenceStart) -> tr.JointSpacePath:
+        """The reference, from the robot's initial state."""
+        from opspace.analysis.task_space import pose_to_q
+
+        n = start.plant.num_positions()
+        if len(self.q_end) != n:
+            raise ScenarioError(
+                f"trajectory.q_end needs {n} values, got {len(self.q_end)}"
+            )
+        q_end = pose_to_q(start.plant, self.q_end)
+        return tr.JointSpacePath(
+            start.plant, start.operational_frame, start.q0, q_end,
+            self.duration, self.start_time,
+        )  # fmt: skip
+
+
+@dataclass
+class QuinticToPose:
+    """A task-space rest-to-rest quintic (straight line, fixed-axis
+    rotation) from the initial pose to the tool's pose at the configuration
+    `q_goal`: a goal given by where the arm should be, whatever the path
+    the straight line makes the arm take."""
+
+    start_time: float = 0.0  # [s]
+    duration: float = 1.0  # [s]
+    # The configuration whose tool pose is the goal [deg revolute, m
+    # prismatic], one value a joint.
+    q_goal: list[float] = field(default_factory=list)
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _positive(f"{prefix}.duration", self.duration)
+        if not self.q_goal:
+            raise ScenarioError(f"{prefix}.q_goal needs the goal configuration")
+
+    def make(self, start: ReferenceStart) -> tr.QuinticPointToPoint:
+        """The reference, from the robot's initial state."""
+        from opspace.analysis.task_space import pose_to_q
+
+        n = start.plant.num_positions()
+        if len(self.q_goal) != n:
+            raise ScenarioError(
+                f"trajectory.q_goal needs {n} values, got {len(self.q_goal)}"
+            )
+        context = start.plant.CreateDefaultContext()
+        start.plant.SetPositions(context, pose_to_q(start.plant, self.q_goal))
+        frame = start.plant.GetFrameByName(start.operational_frame)
+        X_goal = frame.CalcPoseInWorld(context)
+        return tr.QuinticPointToPoint(
+            start.X_WT0, X_goal, self.duration, self.start_time
+        )
 
 
 #: The trajectory variants; YAML selects one by its tag.
-TrajectoryConfig = Hold | Quintic | Ellipse | Sinusoid
+TrajectoryConfig = Hold | Quintic | Ellipse | Sinusoid | JointPath | QuinticToPose
 
 
 # --------------------------------------------------------------------------
@@ -315,6 +401,9 @@ class Scenario:
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
     # Meshcat replay frame rate [Hz].
     replay_fps: float = 30.0
+    # The singularity handler of ch. 5–6 between the references and the
+    # controller; absent (null) by default: the plain OSF.
+    singularity_handler: SingularityHandlerConfig | None = None
 
     def validate(self) -> None:
         """Raises ScenarioError naming the first bad field. Each section
@@ -335,6 +424,8 @@ class Scenario:
         try:
             self.controller.validate("controller")
             self.sensor.validate("sensor")
+            if self.singularity_handler is not None:
+                self.singularity_handler.validate("singularity_handler")
         except ValueError as error:
             raise ScenarioError(str(error)) from None
         self.controller_model.validate("controller_model")
@@ -468,7 +559,7 @@ def _variants(sub) -> tuple | None:
     """The classes of a tagged-union field type, or None."""
     if typing.get_origin(sub) in (typing.Union, types.UnionType):
         variants = tuple(a for a in typing.get_args(sub) if a is not type(None))
-        if all(dataclasses.is_dataclass(v) for v in variants):
+        if len(variants) > 1 and all(dataclasses.is_dataclass(v) for v in variants):
             return variants
     return None
 

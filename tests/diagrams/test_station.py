@@ -72,7 +72,7 @@ def test_controller_stack_alone_holds_the_initial_pose():
     and its torque is the gravity compensation of the controller's model."""
     scenario = load_scenario("free_motion")
     station = make_station(scenario)
-    stack = make_controller_stack(scenario, station.X_WT0)
+    stack = make_controller_stack(scenario, station.X_WT0, station.q0)
     diagram = stack.diagram
     assert _port_names(diagram, "input") == STACK_INPUTS
     assert _port_names(diagram, "output") == STACK_OUTPUTS

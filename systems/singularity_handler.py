@@ -1,0 +1,545 @@
+"""SingularityHandler: removal of degenerate components, null-space motion
+through singularities and a smooth exit (thesis ch. 5–6).
+
+.. pydrake_system::
+
+    name: SingularityHandler
+    input_ports:
+    - estimated_state
+    - X_WT_desired
+    - V_WT_desired
+    - A_WT_desired
+    output_ports:
+    - task_reduction
+    - tau0
+    - X_WT_desired
+    - V_WT_desired
+    - A_WT_desired
+    - diagnostics
+
+Between the references and the ``OperationalSpaceController``. At each
+control tick, on the controller's own model of the robot:
+
+* the factors s_i(q) of det J, as ``opspace identify`` finds them (eq. 4.2
+  for the PUMA), and the singular regions |s_i| ≤ s0_i (5.2), several at
+  once, with optional hysteresis;
+* ``task_reduction``: in a region, the task rows re-expressed in the singular
+  frame and the lost row dropped (5.4–5.7: ⁰R₄ dropping ω_x4 for the wrist,
+  ⁰R₁ dropping v_y1 for the head, {B} of eq. 4.20 dropping v_xB for the
+  elbow), or Uᵀ of the SVD dropping the smallest singular values (5.8); with
+  an optional blend band outside the region (see
+  ``opspace.analysis.singularity_handling``);
+* ``tau0`` = −A (Σ ∇v_i + k_d q̇) inside regions (5.3, Table 5.1): type 1
+  drives s_i to just past s0 (5.9, with the gradient 5.10 misprints), type 2
+  turns its joint (the wrist's joint 4, the head's joint 1; 5.11–5.12) so
+  that the lost direction is orthogonal to the desired motion, which is
+  what makes the exit continuous (§6.3.3), and only when the desired motion
+  does lie along it (|uᵀ V̂| > ``misalignment_tolerance``: a feasible path
+  needs no shift); k_d is the optional damping of §6.4. Each potential
+  carries its own critical damping (the thesis leaves the potentials
+  undamped, an oscillator in the null space): type 1 along ∇s,
+  c ṡ ∇s with c = 2√k / |∇s|, so that s̈ ≈ −ω² (s − s_d) − 2ω ṡ,
+  ω = √k |∇s|; type 2 on its joint, 2√k q̇_j;
+* the reference, passed through, except after a type-1 exit with
+  ``replan_on_exit``: then a quintic from the current pose and twist to the
+  original goal at the original end time (§6.3.3), which removes the
+  rattling of case 2 (Fig. 6.2).
+
+``diagnostics``: per singularity ``s_NAME`` and ``inside_NAME`` (0/1), then
+``weight`` (of the reduced law) and ``replanning`` (0/1); names in
+:attr:`SingularityHandler.diagnostics_names`.
+
+The region membership, the type-2 targets and the re-planned trajectory
+are the system's abstract state, updated at the control rate.
+"""
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from pydrake.common.containers import namedview
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from opspace.analysis import singularity_handling as sh
+from opspace.analysis import task_space as ts
+from opspace.analysis.trajectories import QuinticBoundary
+
+
+@dataclass
+class SingularityConfig:
+    """One singularity: its factor, region, type, frame and potential."""
+
+    # A name for plots and diagnostics.
+    name: str = "wrist"
+    # The factor s(q) as `opspace identify ROBOT` prints it (matched as text,
+    # never evaluated).
+    factor: str = "s5"
+    # Threshold s0 of the region |s| ≤ s0 (5.2), in the factor's units.
+    threshold: float = 0.1
+    # 1: null motion leaves the singularity; 2: it shifts the direction.
+    type: int = 2
+    # The predefined singular frame: a model frame and the row of
+    # [vx vy vz wx wy wz] lost in it; "line": x of the frame {B} along the
+    # line from `frame`'s origin to the wrist point (eq. 4.20).
+    frame: str = "link4"
+    lost_row: str = "wx"
+    # k_N of the potential (Table 5.1) [1/s² per unit of v's argument²];
+    # the potential is critically damped (see the module docstring).
+    gain: float = 100.0
+    # Type 1: which side of the singularity to leave to, s_d = side · s0 ·
+    # (1 + exit_margin): +1 or -1 (the PUMA's elbow: +1 is the side of its
+    # home pose, elbow down in the thesis's words).
+    side: float = 1.0
+    # Type 2: the joint whose motion shifts the singular direction, and the
+    # shift: empty = computed (the lost direction orthogonal to the desired
+    # motion), or the thesis's fixed shift in degrees (5.11: 90).
+    joint: str = "joint4"
+    shift_deg: list[float] = field(default_factory=list)
+
+    def validate(self, prefix: str) -> None:
+        if not self.threshold > 0:
+            raise ValueError(f"{prefix}.threshold must be > 0, got {self.threshold}")
+        if self.type not in (1, 2):
+            raise ValueError(f"{prefix}.type must be 1 or 2, got {self.type}")
+        if self.lost_row not in (*sh.ROWS, "line"):
+            raise ValueError(
+                f"{prefix}.lost_row must be one of {', '.join(sh.ROWS)} or line, "
+                f"got {self.lost_row!r}"
+            )
+        if not (np.isfinite(self.gain) and self.gain >= 0):
+            raise ValueError(f"{prefix}.gain must be ≥ 0, got {self.gain}")
+        if self.side not in (1.0, -1.0):
+            raise ValueError(f"{prefix}.side must be 1 or -1, got {self.side}")
+        if len(self.shift_deg) > 1:
+            raise ValueError(f"{prefix}.shift_deg takes at most one value")
+
+
+def _puma_singularities() -> list[SingularityConfig]:
+    """The PUMA's three (eq. 4.2, §5.4, §6.4). Thresholds: the elbow's 0.03
+    m is the thesis's (§5.4.3); the wrist's 0.1 (|q5| ≈ 5.7°) is where the
+    largest eigenvalue of Λ at the tool starts to grow (2× its value away
+    from the wrist lock at q5 = 5°, 10× at 2°), the head's 0.05 m likewise
+    (docs/handler.md)."""
+    return [
+        SingularityConfig(
+            name="wrist", factor="s5", threshold=0.1, type=2, frame="link4",
+            lost_row="wx", joint="joint4",
+        ),
+        SingularityConfig(
+            name="elbow", factor="a3*s3 - d4*c3", threshold=0.03, type=1,
+            frame="link0", lost_row="line", side=1.0,
+        ),
+        SingularityConfig(
+            name="head", factor="a2*c2 + a3*c23 + d4*s23", threshold=0.05, type=2,
+            frame="link1", lost_row="vy", joint="joint1",
+        ),
+    ]  # fmt: skip
+
+
+@dataclass
+class SingularityHandlerConfig:
+    """Parameters of the SingularityHandler (defaults: the thesis's PUMA)."""
+
+    singularities: list[SingularityConfig] = field(default_factory=_puma_singularities)
+    # "predefined" (the frames above, 5.4–5.7) or "svd" (Uᵀ, 5.8).
+    singular_frame: str = "predefined"
+    # Apply the null-space potentials of Table 5.1 (off: removal only).
+    null_space_potentials: bool = True
+    # Type 1: re-plan from the current pose and twist on exit (§6.3.3).
+    replan_on_exit: bool = True
+    # A re-planned trajectory lasts at least this long [s] (an exit after
+    # the original end time rejoins the goal in this time).
+    min_replan_time: float = 0.3
+    # Type 1 target s_d = side · s0 · (1 + exit_margin): just past the
+    # boundary, so that the potential does carry the arm out.
+    exit_margin: float = 0.2
+    # Stay inside until |s| > (1 + hysteresis) s0 (0: the thesis's switch).
+    hysteresis: float = 0.0
+    # Blend band (1 + blend) s0 outside the region (0: a switch).
+    blend: float = 0.0
+    # Joint damping k_d inside a region (§6.4) [1/s].
+    damping: float = 0.0
+    # Type 2: how far ahead the desired motion is read when the desired
+    # twist is (near) zero [s] (a start from rest sees where the reference
+    # is going).
+    lookahead: float = 1.0
+    # Type 2: shift the singular direction only when |uᵀ V̂| (u the lost
+    # direction, V̂ the desired motion's direction, both unit 6-vectors)
+    # exceeds this.
+    misalignment_tolerance: float = 0.05
+
+    def validate(self, prefix: str = "singularity_handler") -> None:
+        if not self.singularities:
+            raise ValueError(f"{prefix}.singularities needs at least one entry")
+        names = [s.name for s in self.singularities]
+        if len(set(names)) != len(names):
+            raise ValueError(f"{prefix}.singularities: names repeat ({names})")
+        for i, s in enumerate(self.singularities):
+            s.validate(f"{prefix}.singularities[{i}]")
+        if self.singular_frame not in ("predefined", "svd"):
+            raise ValueError(
+                f"{prefix}.singular_frame must be predefined or svd, got "
+                f"{self.singular_frame!r}"
+            )
+        for name in ("min_replan_time", "lookahead"):
+            if not getattr(self, name) > 0:
+                raise ValueError(
+                    f"{prefix}.{name} must be > 0, got {getattr(self, name)}"
+                )
+        for name in (
+            "exit_margin",
+            "hysteresis",
+            "blend",
+            "damping",
+            "misalignment_tolerance",
+        ):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise ValueError(f"{prefix}.{name} must be ≥ 0, got {value}")
+
+
+@dataclass(frozen=True)
+class _Memory:
+    """The handler's state between ticks."""
+
+    inside: tuple[bool, ...]
+    targets: tuple[float | None, ...]  # type 2: the joint's target [rad]
+    replan: object | None = None  # a QuinticBoundary while it runs
+
+
+@dataclass
+class _Tick:
+    """What one tick computes, shared by the outputs (a cache entry)."""
+
+    s: np.ndarray
+    inside: tuple[bool, ...]
+    weight: float
+    reduction: object
+    tau0: np.ndarray
+    sample: object  # the reference's TaskSample after re-planning
+    replanning: bool
+
+
+class _NoReduction:
+    """The full task (the controller's default)."""
+
+
+class SingularityHandler(LeafSystem):
+    """See the module docstring.
+
+    Args:
+        controller_plant: the controller's own model of the robot.
+        config: a :class:`SingularityHandlerConfig` (validated).
+        factors: (texts, value, jacobian): the factor texts ``opspace
+            identify`` prints for the robot and two functions of q giving
+            all factors' values and their gradients (m, m × n);
+            ``opspace.analysis.identification`` makes them.
+        trajectory: the original reference (``evaluate(t)``), for the
+            type-2 lookahead and the goal of a re-plan.
+        operational_frame: the controller's operational frame T.
+        wrist_frame: the frame whose origin is the wrist point.
+        period: the control period [s].
+        controller_context: a context of ``controller_plant`` carrying its
+            parameters (e.g. mass error).
+    """
+
+    def __init__(
+        self,
+        controller_plant,
+        config: SingularityHandlerConfig,
+        factors,
+        trajectory,
+        operational_frame: str = "tool",
+        wrist_frame: str = "link6",
+        period: float = 0.001,
+        controller_context=None,
+    ):
+        super().__init__()
+        config.validate()
+        self._config = config
+        self._plant = controller_plant
+        self._context = (
+            controller_plant.CreateDefaultContext()
+            if controller_context is None
+            else controller_context.Clone()
+        )
+        self._trajectory = trajectory
+        self._period = period
+        nq, nv = controller_plant.num_positions(), controller_plant.num_velocities()
+        self._nq, self._nv = nq, nv
+        texts, self._factor_value, self._factor_jacobian = factors
+        self._rows = []
+        for i, s in enumerate(config.singularities):
+            where = f"singularity_handler.singularities[{i}]"
+            if s.factor not in texts:
+                raise ValueError(
+                    f"{where}.factor: '{s.factor}' is not a factor of this robot "
+                    f"(opspace identify finds: {', '.join(texts)})"
+                )
+            self._rows.append(texts.index(s.factor))
+            if not controller_plant.HasFrameNamed(s.frame):
+                raise ValueError(f"{where}.frame: no frame '{s.frame}' in the model")
+            if s.type == 2 and not controller_plant.HasJointNamed(s.joint):
+                raise ValueError(f"{where}.joint: no joint '{s.joint}' in the model")
+        self._frame_T = controller_plant.GetFrameByName(operational_frame)
+        self._frame_wrist = controller_plant.GetFrameByName(wrist_frame)
+        self._frames = [
+            controller_plant.GetFrameByName(s.frame) for s in config.singularities
+        ]
+        self._joint_index = [
+            controller_plant.GetJointByName(s.joint).velocity_start()
+            if s.type == 2
+            else -1
+            for s in config.singularities
+        ]
+        names = []
+        for s in config.singularities:
+            names += [f"s_{s.name}", f"inside_{s.name}"]
+        names += ["weight", "replanning"]
+        self.diagnostics_names = tuple(names)
+        self._view = namedview("HandlerDiagnostics", self.diagnostics_names)
+
+        self._state_port = self.DeclareVectorInputPort("estimated_state", nq + nv)
+        self._X_port = self.DeclareAbstractInputPort(
+            "X_WT_desired", AbstractValue.Make(RigidTransform())
+        )
+        self._V_port = self.DeclareVectorInputPort("V_WT_desired", 6)
+        self._A_port = self.DeclareVectorInputPort("A_WT_desired", 6)
+        count = len(config.singularities)
+        self._memory_index = self.DeclareAbstractState(
+            AbstractValue.Make(_Memory((False,) * count, (None,) * count))
+        )
+        self._tick = self.DeclareCacheEntry(
+            description="handler tick",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(None), calc=self._calc_tick
+            ),
+            prerequisites_of_calc={
+                self.all_input_ports_ticket(),
+                self.all_state_ticket(),
+                self.time_ticket(),
+            },
+        )
+        self.DeclareAbstractOutputPort(
+            "task_reduction",
+            lambda: AbstractValue.Make(_NoReduction()),
+            lambda c, out: out.set_value(self._tick.Eval(c).reduction),
+        )
+        self.DeclareVectorOutputPort(
+            "tau0", nv, lambda c, out: out.SetFromVector(self._tick.Eval(c).tau0)
+        )
+        self.DeclareAbstractOutputPort(
+            "X_WT_desired",
+            lambda: AbstractValue.Make(RigidTransform()),
+            lambda c, out: out.set_value(self._tick.Eval(c).sample.X_WT),
+        )
+        self.DeclareVectorOutputPort(
+            "V_WT_desired", 6,
+            lambda c, out: out.SetFromVector(self._tick.Eval(c).sample.V_WT_W),
+        )  # fmt: skip
+        self.DeclareVectorOutputPort(
+            "A_WT_desired", 6,
+            lambda c, out: out.SetFromVector(self._tick.Eval(c).sample.A_WT_W),
+        )  # fmt: skip
+        self.DeclareVectorOutputPort("diagnostics", len(names), self._calc_diagnostics)
+        self.DeclarePeriodicUnrestrictedUpdateEvent(
+            period_sec=period, offset_sec=0.0, update=self._update
+        )
+        self.DeclareInitializationUnrestrictedUpdateEvent(self._update)
+
+    @property
+    def config(self) -> SingularityHandlerConfig:
+        return self._config
+
+    # -- the model ---------------------------------------------------------
+    def _set_state(self, x) -> None:
+        self._plant.SetPositionsAndVelocities(self._context, x)
+
+    def _J(self) -> np.ndarray:
+        return ts.jacobian(self._plant, self._context, self._frame_T)
+
+    def _jacobian_at(self, q) -> np.ndarray:
+        context = self._plant.CreateDefaultContext()
+        self._plant.SetPositions(context, q)
+        return ts.jacobian(self._plant, context, self._frame_T)
+
+    def _R_WS(self, i: int) -> np.ndarray:
+        s = self._config.singularities[i]
+        X_WF = self._frames[i].CalcPoseInWorld(self._context)
+        if s.lost_row == "line":
+            p_wrist = self._frame_wrist.CalcPoseInWorld(self._context).translation()
+            return sh.frame_of_line(X_WF.translation(), p_wrist)
+        return X_WF.rotation().matrix()
+
+    # -- one tick ------------------------------------------------------------
+    def _membership(self, s_values, memory) -> tuple[bool, ...]:
+        cfg = self._config
+        return tuple(
+            sh.in_region(s_values[r], c.threshold, memory.inside[i], cfg.hysteresis)
+            for i, (c, r) in enumerate(zip(cfg.singularities, self._rows, strict=True))
+        )
+
+    def _calc_tick(self, context, value) -> None:
+        cfg = self._config
+        x = self._state_port.Eval(context)
+        q, v = x[: self._nq], x[self._nq :]
+        self._set_state(x)
+        memory = context.get_abstract_state(self._memory_index).get_value()
+        s_all = np.asarray(self._factor_value(q), float)
+        inside = self._membership(s_all, memory)
+        weights = [
+            1.0 if inside[i] else sh.blend_weight(s_all[r], c.threshold, cfg.blend)
+            for i, (c, r) in enumerate(zip(cfg.singularities, self._rows, strict=True))
+        ]
+        active = [i for i, w in enumerate(weights) if w > 0.0]
+        weight = max((weights[i] for i in active), default=0.0)
+        reduction = _NoReduction()
+        if active:
+            if cfg.singular_frame == "svd":
+                reduction, _ = sh.svd_reduction(self._J(), len(active))
+            else:
+                reduction = sh.predefined_reduction(
+                    [self._R_WS(i) for i in active],
+                    [cfg.singularities[i].lost_row for i in active],
+                )
+            reduction = replace(reduction, weight=weight)
+
+        grad = np.zeros(self._nv)
+        in_any = any(inside)
+        if cfg.null_space_potentials:
+            G = None
+            for i, c in enumerate(cfg.singularities):
+                if not inside[i] or c.gain == 0.0:
+                    continue
+                if c.type == 1:
+                    if G is None:
+                        G = np.asarray(self._factor_jacobian(q), float)
+                    r = self._rows[i]
+                    s_d = c.side * c.threshold * (1.0 + cfg.exit_margin)
+                    grad += sh.type1_potential(s_all[r], G[r], s_d, c.gain)[1]
+                    norm = float(np.linalg.norm(G[r]))
+                    if norm > 0.0:  # critical damping along ∇s
+                        grad += (2.0 * np.sqrt(c.gain) / norm) * (G[r] @ v) * G[r]
+                elif memory.targets[i] is not None:
+                    j = self._joint_index[i]
+                    grad += sh.type2_potential(q, j, memory.targets[i], c.gain)[1]
+                    grad[j] += 2.0 * np.sqrt(c.gain) * v[j]
+        if in_any and cfg.damping > 0.0:
+            grad += cfg.damping * v
+        tau0 = np.zeros(self._nv)
+        if grad.any():
+            tau0 = -(ts.mass_matrix(self._plant, self._context) @ grad)  # (5.3)
+
+        t = context.get_time()
+        replanning = memory.replan is not None and t <= memory.replan.end_time
+        if replanning:
+            sample = memory.replan.evaluate(t)
+        else:
+            sample = _Sample(
+                self._X_port.Eval(context),
+                self._V_port.Eval(context).copy(),
+                self._A_port.Eval(context).copy(),
+            )
+        value.set_value(
+            _Tick(
+                s_all[self._rows], inside, weight, reduction, tau0, sample, replanning
+            )
+        )
+
+    def _calc_diagnostics(self, context, output) -> None:
+        tick = self._tick.Eval(context)
+        d = self._view(np.zeros(len(self.diagnostics_names)))
+        for i, c in enumerate(self._config.singularities):
+            setattr(d, f"s_{c.name}", tick.s[i])
+            setattr(d, f"inside_{c.name}", float(tick.inside[i]))
+        d.weight = tick.weight
+        d.replanning = float(tick.replanning)
+        output.SetFromVector(d[:])
+
+    def _update(self, context, state) -> None:
+        cfg = self._config
+        tick = self._tick.Eval(context)
+        memory = context.get_abstract_state(self._memory_index).get_value()
+        t = context.get_time()
+        x = self._state_port.Eval(context)
+        q = x[: self._nq]
+        targets = list(memory.targets)
+        replan = memory.replan
+        if replan is not None and t > replan.end_time:
+            replan = None
+        for i, c in enumerate(cfg.singularities):
+            left = memory.inside[i] and not tick.inside[i]
+            if c.type == 2 and tick.inside[i] and targets[i] is None:
+                targets[i] = self._type2_target(i, q, t)
+            if c.type == 2 and left:
+                targets[i] = None
+            if c.type == 1 and left and cfg.replan_on_exit:
+                replan = self._replan(x, t)
+        state.get_mutable_abstract_state(self._memory_index).set_value(
+            _Memory(tick.inside, tuple(targets), replan)
+        )
+
+    def _desired_motion(self, t: float) -> np.ndarray:
+        """The direction the reference moves in: its twist, or where it is
+        going over the lookahead when the twist is (near) zero."""
+        sample = self._trajectory.evaluate(t)
+        if np.linalg.norm(sample.V_WT_W) > 1e-6:
+            return sample.V_WT_W
+        X_ahead = self._trajectory.evaluate(t + self._config.lookahead).X_WT
+        return np.concatenate(
+            [
+                X_ahead.translation() - sample.X_WT.translation(),
+                -ts.orientation_error(sample.X_WT.rotation(), X_ahead.rotation()),
+            ]
+        )
+
+    def _type2_target(self, i: int, q, t: float) -> float | None:
+        """q_j + the shift that turns the lost direction off the desired
+        motion (or the configured fixed shift, 5.11); None while the desired
+        motion does not lie along the lost direction."""
+        c = self._config.singularities[i]
+        j = self._joint_index[i]
+        motion = self._desired_motion(t)
+        norm = float(np.linalg.norm(motion))
+        if norm < 1e-9:
+            return None
+        u = sh.lost_direction(self._jacobian_at(q))
+        if abs(float(u @ motion)) / norm <= self._config.misalignment_tolerance:
+            return None
+        if c.shift_deg:
+            return float(q[j]) + np.radians(c.shift_deg[0])
+        return float(q[j]) + sh.orthogonal_shift(self._jacobian_at, q, j, motion)
+
+    def _replan(self, x, t: float):
+        """A quintic from the current pose and twist to the original
+        reference's state at its end time (§6.3.3)."""
+        cfg = self._config
+        self._set_state(x)
+        X_now = self._frame_T.CalcPoseInWorld(self._context)
+        V_now = self._J() @ x[self._nq :]
+        end = max(_end_time(self._trajectory, t), t + cfg.min_replan_time)
+        goal = self._trajectory.evaluate(end)
+        return QuinticBoundary(
+            X_now, V_now, np.zeros(6), goal.X_WT, goal.V_WT_W, goal.A_WT_W, t, end
+        )
+
+
+@dataclass(frozen=True)
+class _Sample:
+    X_WT: RigidTransform
+    V_WT_W: np.ndarray
+    A_WT_W: np.ndarray
+
+
+def _end_time(trajectory, t: float) -> float:
+    """When the reference reaches its goal (a point-to-point motion), or t."""
+    end = getattr(trajectory, "end_time", None)
+    return float(end) if end is not None else t
+
+
+__all__ = [
+    "SingularityConfig",
+    "SingularityHandler",
+    "SingularityHandlerConfig",
+]
