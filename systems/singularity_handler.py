@@ -401,7 +401,7 @@ class SingularityHandler(LeafSystem):
             else:
                 reduction = sh.predefined_reduction(
                     [self._R_WS(i) for i in active],
-                    [cfg.singularities[i].lost_row for i in active],
+                    [_row_in_frame(cfg.singularities[i].lost_row) for i in active],
                 )
             reduction = replace(reduction, weight=weight)
 
@@ -530,6 +530,11 @@ class _Sample:
     X_WT: RigidTransform
     V_WT_W: np.ndarray
     A_WT_W: np.ndarray
+
+
+def _row_in_frame(lost_row: str) -> str:
+    """The row a singularity loses in its frame: "line" is x of {B}."""
+    return "vx" if lost_row == "line" else lost_row
 
 
 def _end_time(trajectory, t: float) -> float:

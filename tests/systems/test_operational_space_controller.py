@@ -298,7 +298,10 @@ def _naive_law(plant, config, x, X_d, V_d, A_d, F_d, F_S_S, tau0_in, dq0_in, q_d
         + Omega_bar @ f_contact_W
     )  # fmt: skip
     tau0 = -A @ (config.posture_kp * (q - q_d) + config.posture_kd * v) + tau0_in
-    tau = J.T @ f + N.T @ tau0
+    # (2.1), with the null-space share of the Coriolis and gravity
+    # compensation: Nᵀ (b + g) is zero for the 6-joint PUMA and holds the
+    # 9-joint robot's null space against gravity.
+    tau = J.T @ f + N.T @ (tau0 + b + g)
     dq0 = -config.posture_kp * (q - q_d) + dq0_in
     dq = Jbar @ (Omega @ (V_d - config.velocity_gain * e)) + N @ dq0
     return tau, dq, e, e_f
