@@ -138,12 +138,20 @@ def type1_potential(s: float, grad_s: np.ndarray, s_d: float, gain: float):
     return 0.5 * gain * e * e, gain * e * np.asarray(grad_s, float)
 
 
-def type2_potential(q: np.ndarray, joint_index: int, target: float, gain: float):
-    """v = ½ k (q_j − target)² (5.11) and ∇v = k (q_j − target) e_j (5.12)."""
+def type2_potential(
+    q: np.ndarray, joint_index: int, target: float, gain: float, saturation=np.inf
+):
+    """v = ½ k (q_j − target)² (5.11) and ∇v = k (q_j − target) e_j (5.12),
+    quadratic for |q_j − target| ≤ ``saturation`` and linear beyond (a
+    Huber potential: with damping 2√k q̇_j a large shift runs at most at
+    √k · saturation / 2, while a small one still settles at ω = √k)."""
     e = float(q[joint_index]) - target
     grad = np.zeros(len(q))
-    grad[joint_index] = gain * e
-    return 0.5 * gain * e * e, grad
+    if abs(e) <= saturation:
+        grad[joint_index] = gain * e
+        return 0.5 * gain * e * e, grad
+    grad[joint_index] = gain * saturation * np.sign(e)
+    return gain * saturation * (abs(e) - 0.5 * saturation), grad
 
 
 def orthogonal_shift(

@@ -96,6 +96,9 @@ class SingularityConfig:
     # motion), or the thesis's fixed shift in degrees (5.11: 90).
     joint: str = "joint4"
     shift_deg: list[float] = field(default_factory=list)
+    # Type 2: the potential is quadratic within this distance of its target
+    # and linear beyond [rad] (a speed limit for large shifts, √k · it / 2).
+    saturation: float = 0.2
 
     def validate(self, prefix: str) -> None:
         if not self.threshold > 0:
@@ -111,12 +114,17 @@ class SingularityConfig:
             raise ValueError(f"{prefix}.gain must be ≥ 0, got {self.gain}")
         if self.side not in (1.0, -1.0):
             raise ValueError(f"{prefix}.side must be 1 or -1, got {self.side}")
+        if not self.saturation > 0:
+            raise ValueError(f"{prefix}.saturation must be > 0, got {self.saturation}")
         if len(self.shift_deg) > 1:
             raise ValueError(f"{prefix}.shift_deg takes at most one value")
 
 
 def _puma_singularities() -> list[SingularityConfig]:
-    """The PUMA's three (eq. 4.2, §5.4, §6.4). Thresholds: the elbow's 0.03
+    """The PUMA's three (eq. 4.2, §5.4, §6.4). Gains: the type-2 shifts
+    settle at ω = √k = 20 rad/s and, saturated beyond 0.2 rad, run at most
+    at 2 rad/s (within the 5 rad/s of the PUMA's joints); the elbow's
+    ω = √k |∇s| ≈ 4 rad/s. Thresholds: the elbow's 0.03
     m is the thesis's (§5.4.3); the wrist's 0.1 (|q5| ≈ 5.7°) is where the
     largest eigenvalue of Λ at the tool starts to grow (2× its value away
     from the wrist lock at q5 = 5°, 10× at 2°), the head's 0.05 m likewise
@@ -124,7 +132,7 @@ def _puma_singularities() -> list[SingularityConfig]:
     return [
         SingularityConfig(
             name="wrist", factor="s5", threshold=0.1, type=2, frame="link4",
-            lost_row="wx", joint="joint4",
+            lost_row="wx", joint="joint4", gain=400.0,
         ),
         SingularityConfig(
             name="elbow", factor="a3*s3 - d4*c3", threshold=0.03, type=1,
@@ -132,7 +140,7 @@ def _puma_singularities() -> list[SingularityConfig]:
         ),
         SingularityConfig(
             name="head", factor="a2*c2 + a3*c23 + d4*s23", threshold=0.05, type=2,
-            frame="link1", lost_row="vy", joint="joint1",
+            frame="link1", lost_row="vy", joint="joint1", gain=400.0,
         ),
     ]  # fmt: skip
 
@@ -219,6 +227,7 @@ class _Tick:
     tau0: np.ndarray
     sample: object  # the reference's TaskSample after re-planning
     replanning: bool
+    memory: _Memory  # the state to keep for the next tick
 
 
 class _NoReduction:
@@ -385,9 +394,12 @@ class SingularityHandler(LeafSystem):
         x = self._state_port.Eval(context)
         q, v = x[: self._nq], x[self._nq :]
         self._set_state(x)
-        memory = context.get_abstract_state(self._memory_index).get_value()
+        previous = context.get_abstract_state(self._memory_index).get_value()
         s_all = np.asarray(self._factor_value(q), float)
-        inside = self._membership(s_all, memory)
+        inside = self._membership(s_all, previous)
+        t = context.get_time()
+        memory = self._decide(previous, inside, x, t)
+        self._set_state(x)  # (a re-plan may have used the model's context)
         weights = [
             1.0 if inside[i] else sh.blend_weight(s_all[r], c.threshold, cfg.blend)
             for i, (c, r) in enumerate(zip(cfg.singularities, self._rows, strict=True))
@@ -423,7 +435,9 @@ class SingularityHandler(LeafSystem):
                         grad += (2.0 * np.sqrt(c.gain) / norm) * (G[r] @ v) * G[r]
                 elif memory.targets[i] is not None:
                     j = self._joint_index[i]
-                    grad += sh.type2_potential(q, j, memory.targets[i], c.gain)[1]
+                    grad += sh.type2_potential(
+                        q, j, memory.targets[i], c.gain, c.saturation
+                    )[1]
                     grad[j] += 2.0 * np.sqrt(c.gain) * v[j]
         if in_any and cfg.damping > 0.0:
             grad += cfg.damping * v
@@ -431,7 +445,6 @@ class SingularityHandler(LeafSystem):
         if grad.any():
             tau0 = -(ts.mass_matrix(self._plant, self._context) @ grad)  # (5.3)
 
-        t = context.get_time()
         replanning = memory.replan is not None and t <= memory.replan.end_time
         if replanning:
             sample = memory.replan.evaluate(t)
@@ -441,11 +454,11 @@ class SingularityHandler(LeafSystem):
                 self._V_port.Eval(context).copy(),
                 self._A_port.Eval(context).copy(),
             )
-        value.set_value(
-            _Tick(
-                s_all[self._rows], inside, weight, reduction, tau0, sample, replanning
-            )
-        )
+        tick = _Tick(
+            s_all[self._rows], inside, weight, reduction, tau0, sample, replanning,
+            memory,
+        )  # fmt: skip
+        value.set_value(tick)
 
     def _calc_diagnostics(self, context, output) -> None:
         tick = self._tick.Eval(context)
@@ -457,27 +470,29 @@ class SingularityHandler(LeafSystem):
         d.replanning = float(tick.replanning)
         output.SetFromVector(d[:])
 
-    def _update(self, context, state) -> None:
+    def _decide(self, memory, inside, x, t: float):
+        """The type-2 targets and the re-planned reference after this tick's
+        region changes (entries, exits), decided in the tick that sees them
+        so that the controller uses them at once."""
         cfg = self._config
-        tick = self._tick.Eval(context)
-        memory = context.get_abstract_state(self._memory_index).get_value()
-        t = context.get_time()
-        x = self._state_port.Eval(context)
         q = x[: self._nq]
         targets = list(memory.targets)
         replan = memory.replan
         if replan is not None and t > replan.end_time:
             replan = None
         for i, c in enumerate(cfg.singularities):
-            left = memory.inside[i] and not tick.inside[i]
-            if c.type == 2 and tick.inside[i] and targets[i] is None:
+            left = memory.inside[i] and not inside[i]
+            if c.type == 2 and inside[i] and targets[i] is None:
                 targets[i] = self._type2_target(i, q, t)
             if c.type == 2 and left:
                 targets[i] = None
             if c.type == 1 and left and cfg.replan_on_exit:
                 replan = self._replan(x, t)
+        return _Memory(tuple(inside), tuple(targets), replan)
+
+    def _update(self, context, state) -> None:
         state.get_mutable_abstract_state(self._memory_index).set_value(
-            _Memory(tick.inside, tuple(targets), replan)
+            self._tick.Eval(context).memory
         )
 
     def _desired_motion(self, t: float) -> np.ndarray:
@@ -494,22 +509,38 @@ class SingularityHandler(LeafSystem):
             ]
         )
 
+    def _on_singularity(self, i: int, q) -> np.ndarray:
+        """q moved onto s_i(q) = 0 by Newton steps along ∇s_i (for the wrist:
+        q5 = 0), where the lost direction is the one the arm will meet."""
+        r = self._rows[i]
+        q = np.array(q, float)
+        for _ in range(8):
+            s = float(self._factor_value(q)[r])
+            grad = np.asarray(self._factor_jacobian(q), float)[r]
+            norm2 = float(grad @ grad)
+            if abs(s) < 1e-12 or norm2 < 1e-18:
+                break
+            q -= s / norm2 * grad
+        return q
+
     def _type2_target(self, i: int, q, t: float) -> float | None:
-        """q_j + the shift that turns the lost direction off the desired
-        motion (or the configured fixed shift, 5.11); None while the desired
-        motion does not lie along the lost direction."""
+        """q_j + the shift that turns the lost direction (at the nearby
+        singular configuration) off the desired motion, or the configured
+        fixed shift (5.11); None while the desired motion does not lie along
+        the lost direction."""
         c = self._config.singularities[i]
         j = self._joint_index[i]
         motion = self._desired_motion(t)
         norm = float(np.linalg.norm(motion))
         if norm < 1e-9:
             return None
-        u = sh.lost_direction(self._jacobian_at(q))
+        q_s = self._on_singularity(i, q)
+        u = sh.lost_direction(self._jacobian_at(q_s))
         if abs(float(u @ motion)) / norm <= self._config.misalignment_tolerance:
             return None
         if c.shift_deg:
             return float(q[j]) + np.radians(c.shift_deg[0])
-        return float(q[j]) + sh.orthogonal_shift(self._jacobian_at, q, j, motion)
+        return float(q[j]) + sh.orthogonal_shift(self._jacobian_at, q_s, j, motion)
 
     def _replan(self, x, t: float):
         """A quintic from the current pose and twist to the original
