@@ -47,6 +47,7 @@ class RunResult:
     out_dir: Path | None
     run: RunDiagram
     logs: dict
+    series: dict  # the derived series the plots draw (tool-frame errors, ...)
 
 
 def run(
@@ -92,7 +93,9 @@ def run(
             write_plots(scenario, diagram, name, out_dir, logs, series)
         if record and meshcat is not None:
             (out_dir / "replay.html").write_text(meshcat.StaticHtml())
-    return RunResult(metrics=metrics, out_dir=out_dir, run=diagram, logs=logs)
+    return RunResult(
+        metrics=metrics, out_dir=out_dir, run=diagram, logs=logs, series=series
+    )
 
 
 def _strict_json(value):
