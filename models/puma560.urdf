@@ -203,42 +203,42 @@
     <child link="link1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.792526803190927" upper="2.792526803190927" effort="97.6"/>
+    <limit lower="-2.792526803190927" upper="2.792526803190927" effort="97.6" velocity="5.0"/>
   </joint>
   <joint name="joint2" type="revolute">
     <parent link="link1"/>
     <child link="link2"/>
     <origin xyz="0 0.2435 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.9269908169872414" upper="0.7853981633974483" effort="186.4"/>
+    <limit lower="-3.9269908169872414" upper="0.7853981633974483" effort="186.4" velocity="5.0"/>
   </joint>
   <joint name="joint3" type="revolute">
     <parent link="link2"/>
     <child link="link3"/>
     <origin xyz="0.4318 0 -0.0934" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.7853981633974483" upper="3.9269908169872414" effort="89.4"/>
+    <limit lower="-0.7853981633974483" upper="3.9269908169872414" effort="89.4" velocity="5.0"/>
   </joint>
   <joint name="joint4" type="revolute">
     <parent link="link3"/>
     <child link="link4"/>
     <origin xyz="-0.0203 -0.4331 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.9198621771937625" upper="2.9670597283903604" effort="24.2"/>
+    <limit lower="-1.9198621771937625" upper="2.9670597283903604" effort="24.2" velocity="5.0"/>
   </joint>
   <joint name="joint5" type="revolute">
     <parent link="link4"/>
     <child link="link5"/>
     <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.7453292519943295" upper="1.7453292519943295" effort="20.1"/>
+    <limit lower="-1.7453292519943295" upper="1.7453292519943295" effort="20.1" velocity="5.0"/>
   </joint>
   <joint name="joint6" type="revolute">
     <parent link="link5"/>
     <child link="link6"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-7.784168472805574" upper="1.5009831567151233" effort="21.3"/>
+    <limit lower="-7.784168472805574" upper="1.5009831567151233" effort="21.3" velocity="5.0"/>
   </joint>
 
   <!-- Motors: rotor inertia Jm [kg m^2] and |gear ratio| (AKB). -->

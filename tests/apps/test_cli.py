@@ -112,3 +112,14 @@ def test_the_report_in_docs_is_the_current_one(robot):
     assert saved[1:] == current[1:], (
         f"regenerate: opspace identify {robot} > docs/reports/identify_{robot}.txt"
     )
+
+
+def test_diagram_writes_the_graphviz_of_the_run(tmp_path, capsys):
+    """`opspace diagram` draws station and stack; a bad suffix is an error."""
+    out = tmp_path / "run.dot"
+    assert main(["diagram", "free_motion", "--depth", "1", "--out", str(out)]) == 0
+    text = out.read_text()
+    for box in ("station", "controller_stack", "log_state"):
+        assert box in text, box
+    assert main(["diagram", "free_motion", "--out", str(tmp_path / "x.gif")]) == 2
+    assert "--out must end in" in capsys.readouterr().err

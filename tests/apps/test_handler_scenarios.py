@@ -5,6 +5,7 @@ handler works (full runs, a few seconds each)."""
 import pytest
 
 from opspace.apps.run import run
+from opspace.diagrams.robots import make_robot_plant
 from opspace.diagrams.scenario import apply_overrides, load_scenario
 
 HANDLER_SCENARIOS = (
@@ -17,7 +18,10 @@ HANDLER_SCENARIOS = (
     "elbow_exit",
     "wrist_boundary",
 )
-PUMA_JOINT_SPEED_LIMIT = 5.0  # [rad/s], reference/README.md
+# [rad/s]: the model's velocity limits (5 rad/s, reference/README.md)
+PUMA_JOINT_SPEED_LIMIT = float(
+    make_robot_plant("puma560").GetVelocityUpperLimits().min()
+)
 
 
 def _metrics(name: str, overrides: str = "") -> dict:
