@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 
 import numpy as np
@@ -112,7 +113,7 @@ def bench_scenarios(durations: dict) -> dict:
     return out
 
 
-def bench(count: int = 2000, scenarios: bool = True) -> dict:
+def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False) -> dict:
     report: dict = {"controller_update": {}}
     for robot, joints in (("puma560", 6), ("puma560_xr4000", 9)):
         osf = bench_osf(robot, count)
@@ -136,7 +137,33 @@ def bench(count: int = 2000, scenarios: bool = True) -> dict:
         report["cost_map"] = bench_cost_map(
             {"free_motion": 2.0, "force_steps_fixed_base": 1.0}
         )
+    if sweep:
+        report["sweep"] = bench_sweep()
     return report
+
+
+def bench_sweep(points: int = 8, duration: float = 1.0) -> dict:
+    """Wall time of a sweep of ``points`` short free_motion runs on 1 and on
+    2 local Dask workers (cluster start included), and the speed-up."""
+    import tempfile
+    from pathlib import Path
+
+    from opspace.apps import sweep as sw
+
+    values = ",".join(str(30 + 2 * i) for i in range(points))
+    out = {}
+    for workers in (1, 2):
+        parameters = [sw.parse_set(f"controller.natural_frequency={values}")]
+        grid = sw.make_points(parameters, f"duration: {duration}")
+        sw.resolve("free_motion", grid)
+        with tempfile.TemporaryDirectory() as folder:
+            start = time.perf_counter()
+            sw.sweep("free_motion", grid, Path(folder), workers=workers,
+                     record=False, stream=open(os.devnull, "w"))  # fmt: skip
+            out[f"{workers}_workers_s"] = time.perf_counter() - start
+    out["points"], out["simulated_s_each"] = points, duration
+    out["speedup"] = out["1_workers_s"] / out["2_workers_s"]
+    return out
 
 
 def bench_cost_map(durations: dict) -> dict:
@@ -174,6 +201,13 @@ def format_report(report: dict) -> str:
                 f"  {name:<26} {entry['simulated_s']:.1f} s simulated, "
                 f"real-time factor {entry['real_time_factor']:.2f}"
             )
+    if "sweep" in report:
+        e = report["sweep"]
+        lines.append(
+            f"opspace sweep, {e['points']} free_motion points of "
+            f"{e['simulated_s_each']:.1f} s: {e['1_workers_s']:.1f} s on 1 worker, "
+            f"{e['2_workers_s']:.1f} s on 2 (speed-up {e['speedup']:.2f})"
+        )
     if "cost_map" in report:
         from opspace.apps.cost_map import format_cost_map
 
@@ -194,11 +228,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-scenarios", action="store_true", help="skip the simulation-speed runs"
     )
+    parser.add_argument(
+        "--sweep", action="store_true",
+        help="also time a sweep of 8 short points on 1 and 2 Dask workers",
+    )  # fmt: skip
 
 
 def main(args: argparse.Namespace) -> int:
     if args.samples < 10:
         raise ValueError(f"--samples must be ≥ 10, got {args.samples}")
-    report = bench(args.samples, scenarios=not args.no_scenarios)
+    report = bench(args.samples, scenarios=not args.no_scenarios, sweep=args.sweep)
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0
