@@ -21,6 +21,19 @@ def _crashing_run_point(name_or_file, scenario_text, out_dir, record):
     return sw.run_point(name_or_file, scenario_text, out_dir, record)
 
 
+def _dying_run_point(name_or_file, scenario_text, out_dir, record):
+    """A worker function whose first attempt at the ω_n = 31 point kills its
+    worker process (as an out-of-memory kill would); a second attempt runs."""
+    import os
+    from pathlib import Path
+
+    marker = Path(out_dir) / "died_once"
+    if "natural_frequency: 31" in scenario_text and not marker.exists():
+        marker.write_text("this point's first worker died here\n")
+        os._exit(3)
+    return sw.run_point(name_or_file, scenario_text, out_dir, record)
+
+
 def _points(values, base=SHORT):
     points = sw.make_points(
         [sw.parse_set(f"controller.natural_frequency={values}")], base
@@ -167,3 +180,15 @@ def test_bad_input_is_one_line_before_anything_runs(tmp_path, sets, words):
 def test_an_unreachable_scheduler_is_an_error(tmp_path):
     with pytest.raises(ValueError, match="unreachable"):
         sw._client(1, "tcp://127.0.0.1:9")
+
+
+def test_a_point_whose_worker_dies_is_run_again(tmp_path):
+    points = _points("30,31")
+    out = tmp_path / "sweep"
+    result = sw.sweep(
+        "free_motion", points, out, workers=2, record=False,
+        function=_dying_run_point,
+    )  # fmt: skip
+    assert [p.status for p in result] == ["done", "done"]
+    assert (out / result[1].name / "died_once").is_file()
+    assert (out / result[1].name / "metrics.json").is_file()
