@@ -399,3 +399,56 @@ class JointSpacePath:
         return TaskSample(
             self._frame.CalcPoseInWorld(context), J @ qd, J @ qdd + Jdot_v
         )
+
+
+class JointEllipse:
+    """A posture reference (q_d(t), v_d(t)) in which two joints (the base's
+    x and y) run one lap of an ellipse from the configuration q0, at its
+    vertex +a on the first joint's axis, with the quintic time scaling of
+    the lap angle (at rest at both ends); the other joints hold q0
+    (§8.5.1: "the desired null space configuration for joints 1 and 2 ...
+    is made to follow a trajectory").
+
+    Args:
+        q0: the start configuration (n).
+        indices: the two joints (i, j) that run the ellipse.
+        semi_axes: (a, b) [m] along joint i and joint j; the sign of a puts
+            the ellipse's centre at q0 − a on joint i.
+        period: the lap time [s].
+        start_time: [s].
+        laps: how many laps (each at rest at its ends).
+    """
+
+    def __init__(self, q0, indices, semi_axes, period, start_time=0.0, laps=1):
+        if not period > 0.0:
+            raise ValueError(f"period must be > 0, got {period}")
+        self.q0 = np.asarray(q0, dtype=float)
+        self.i, self.j = (int(k) for k in indices)
+        self.a, self.b = (float(v) for v in semi_axes)
+        self.period, self.start_time, self.laps = float(period), float(start_time), laps
+
+    @property
+    def end_time(self) -> float:
+        return self.start_time + self.laps * self.period
+
+    @property
+    def perimeter(self) -> float:
+        """Ramanujan's approximation of one lap's length [m]."""
+        a, b = abs(self.a), abs(self.b)
+        return float(np.pi * (3 * (a + b) - np.sqrt((3 * a + b) * (a + 3 * b))))
+
+    def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(q_d, v_d) at t."""
+        q, v = self.q0.copy(), np.zeros_like(self.q0)
+        tau = t - self.start_time
+        if tau <= 0.0:
+            return q, v
+        lap = min(int(tau // self.period), self.laps - 1)
+        s, ds, _ = quintic_scaling((tau - lap * self.period) / self.period)
+        phi = 2.0 * np.pi * s
+        phidot = 2.0 * np.pi * ds / self.period
+        q[self.i] += self.a * (np.cos(phi) - 1.0)
+        q[self.j] += self.b * np.sin(phi)
+        v[self.i] = -self.a * np.sin(phi) * phidot
+        v[self.j] = self.b * np.cos(phi) * phidot
+        return q, v

@@ -121,6 +121,9 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
     plots.plot_tracking(out_dir, t, series["e_p_T"], series["e_o_T"], name)
     plots.plot_joint_speeds(out_dir, t, series["v"], joints, name)
     limits = diagram.stack.controller.effort_limits
+    if scenario.base is not None:  # the arm's torques only: the base has a servo
+        arm = [i for i, j in enumerate(joints) if j not in scenario.base.joints]
+        joints, limits = [joints[i] for i in arm], limits[arm]
     plots.plot_torques(out_dir, logs["tau_t"], logs["tau"], limits, joints, name)
     if "s" in series:
         singularities = scenario.singularity_handler.singularities

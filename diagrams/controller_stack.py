@@ -32,6 +32,9 @@ Exported ports (:data:`STACK_INPUTS`, :data:`STACK_OUTPUTS`):
 ``reference.A_WT_desired``       out: [v̇; ω̇] in W
 ``reference.F_desired``          out: [f; m] in T, on the environment
 ``handler.diagnostics``          out (with a handler): s_i, membership, ...
+``arm.actuation``                out (velocity-controlled base): the arm's τ
+``base.velocity_command``        out (velocity-controlled base): the base's
+                                 δq as the link delivers it
 ================================ =============================================
 
 The ``reference.*`` outputs are what the controller tracks: the handler's
@@ -43,16 +46,21 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 
+import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import BodyIndex, SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain
 
+from opspace.analysis.trajectories import JointEllipse
 from opspace.diagrams.robots import get_robot, make_robot_plant
 from opspace.diagrams.scenario import ReferenceStart, Scenario, ScenarioError
+from opspace.systems.base_velocity_interface import BaseVelocityInterface
 from opspace.systems.force_reference import ForceReference
 from opspace.systems.operational_space_controller import (
     OperationalSpaceController,
 )
+from opspace.systems.posture_reference import PostureReference
 from opspace.systems.singularity_handler import SingularityHandler
 from opspace.systems.task_trajectory import TaskTrajectory
 
@@ -153,10 +161,19 @@ def _add_handler(builder, scenario: Scenario, trajectory, model):
 
 def _add_controller(builder, scenario: Scenario, reference, force_reference, model):
     plant, context = model
+    diagonal = []
+    for name in scenario.controller_model.diagonal_inertia_joints:
+        if not plant.HasJointNamed(name):
+            raise ScenarioError(
+                f"controller_model.diagonal_inertia_joints: robot "
+                f"'{scenario.robot}' has no joint '{name}'"
+            )
+        diagonal.append(plant.GetJointByName(name).velocity_start())
     try:
         controller = OperationalSpaceController(
-            plant, scenario.controller, controller_context=context
-        )
+            plant, scenario.controller, controller_context=context,
+            diagonal_inertia_indices=diagonal,
+        )  # fmt: skip
     except ValueError as error:
         raise ScenarioError(str(error)) from None
     builder.AddNamedSystem("controller", controller)
@@ -167,6 +184,65 @@ def _add_controller(builder, scenario: Scenario, reference, force_reference, mod
         controller.GetInputPort("F_desired"),
     )
     return controller
+
+
+def _add_posture_reference(builder, scenario: Scenario, controller, plant, q0):
+    """The moving null-space posture target of §8.5.1 (the base's ellipse)."""
+    ellipse = scenario.posture_reference
+    indices = []
+    for name in ellipse.joints:
+        if not plant.HasJointNamed(name):
+            raise ScenarioError(
+                f"posture_reference.joints: robot '{scenario.robot}' has no "
+                f"joint '{name}'"
+            )
+        indices.append(plant.GetJointByName(name).position_start())
+    reference = JointEllipse(
+        q0, indices, ellipse.semi_axes, ellipse.period, ellipse.start_time,
+        ellipse.laps,
+    )  # fmt: skip
+    system = builder.AddNamedSystem(
+        "posture_reference",
+        PostureReference(reference, plant.num_positions(), plant.num_velocities()),
+    )
+    builder.Connect(
+        system.GetOutputPort("posture_desired"),
+        controller.GetInputPort("posture_desired"),
+    )
+    return system
+
+
+def _add_base_interface(builder, scenario: Scenario, controller, plant):
+    """With a velocity-controlled base: the arm's share of τ, and the base's
+    share of δq over the link (``BaseVelocityInterface``)."""
+    base = []
+    for name in scenario.base.joints:
+        if not plant.HasJointNamed(name):
+            raise ScenarioError(
+                f"base.joints: robot '{scenario.robot}' has no joint '{name}' "
+                "(a velocity-controlled base needs a mobile robot, e.g. "
+                "puma560_xr4000)"
+            )
+        base.append(plant.GetJointByName(name).velocity_start())
+    nv = plant.num_velocities()
+    arm = [i for i in range(nv) if i not in base]
+    interface = builder.AddNamedSystem(
+        "base_interface", BaseVelocityInterface(nv, base, scenario.base.link)
+    )
+    builder.Connect(
+        controller.GetOutputPort("velocity_command"),
+        interface.GetInputPort("velocity_command"),
+    )
+    S_arm = np.zeros((len(arm), nv))
+    S_arm[np.arange(len(arm)), arm] = 1.0
+    arm_torque = builder.AddNamedSystem("arm_torque", MatrixGain(S_arm))
+    builder.Connect(
+        controller.GetOutputPort("generalized_force"), arm_torque.get_input_port()
+    )
+    return [
+        (arm_torque.get_output_port(), "arm.actuation"),
+        (interface.GetOutputPort("base_velocity_command"), "base.velocity_command"),
+    ]
 
 
 def make_controller_stack(
@@ -189,6 +265,11 @@ def make_controller_stack(
     if handler is not None:
         for name in ("task_reduction", "tau0"):
             builder.Connect(handler.GetOutputPort(name), controller.GetInputPort(name))
+    if scenario.posture_reference is not None:
+        _add_posture_reference(builder, scenario, controller, model[0], q0)
+    mobile = []
+    if scenario.base is not None:
+        mobile = _add_base_interface(builder, scenario, controller, model[0])
 
     builder.ExportInput(controller.GetInputPort("estimated_state"), "robot.state")
     if handler is not None:
@@ -203,6 +284,7 @@ def make_controller_stack(
     ]
     if handler is not None:
         outputs.append((handler.GetOutputPort("diagnostics"), "handler.diagnostics"))
+    outputs += mobile
     for port, name in (
         (controller.GetOutputPort("generalized_force"), "robot.actuation"),
         (controller.GetOutputPort("diagnostics"), "controller.diagnostics"),

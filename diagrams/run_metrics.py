@@ -133,6 +133,19 @@ def compute_metrics(
         series["s"] = s_values
         series["inside"] = inside
         series["weight"] = handler[2 * len(singularities)]
+    if scenario.base is not None and "base_command" in logs:
+        base = [plant.GetJointByName(j) for j in scenario.base.joints]
+        iq = [j.position_start() for j in base]
+        iv = [nq + j.velocity_start() for j in base]
+        xy = x[iq[:2]]
+        metrics["base_travel_m"] = float(
+            np.sum(np.linalg.norm(np.diff(xy, axis=1), axis=0))
+        )
+        command = logs["base_command"][:, :n]
+        error = command[:2] - x[iv[:2]]
+        metrics["base_velocity_error_max"] = float(np.linalg.norm(error, axis=0).max())
+        series["base_q"] = x[iq]
+        series["base_command"] = command
     simulated = float(t[-1]) if t.size else 0.0
     metrics["simulated_time_s"] = simulated
     metrics["real_time_factor"] = simulated / wall if wall > 0 else None

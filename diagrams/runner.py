@@ -33,6 +33,9 @@ from opspace.systems.pose_to_vector import PoseToVector
 #: What each logger records: (log name, subsystem, exported port).
 LOGGED_PORTS = (
     ("state", "station", "robot.state"),
+    # the torques that reach the plant: the arm's with a velocity-controlled
+    # base (the first of these the stack has is logged)
+    ("tau", "controller_stack", "arm.actuation"),
     ("tau", "controller_stack", "robot.actuation"),
     ("diagnostics", "controller_stack", "controller.diagnostics"),
     ("wrench_measured", "station", "ft_sensor.wrench_measured"),
@@ -41,6 +44,7 @@ LOGGED_PORTS = (
     ("wrench_true", "station", "contact.wrench_true"),
     # optional stages: logged when the stack has them
     ("handler", "controller_stack", "handler.diagnostics"),
+    ("base_command", "controller_stack", "base.velocity_command"),
 )
 
 
@@ -81,20 +85,14 @@ def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
     builder = DiagramBuilder()
     builder.AddSystem(station.diagram)
     builder.AddSystem(stack.diagram)
-    for name in ("robot.state", "ft_sensor.wrench_measured"):
-        builder.Connect(
-            station.diagram.GetOutputPort(name), stack.diagram.GetInputPort(name)
-        )
-    builder.Connect(
-        stack.diagram.GetOutputPort("robot.actuation"),
-        station.diagram.GetInputPort("robot.actuation"),
-    )
+    _connect_by_name(builder, station.diagram, stack.diagram)
+    _connect_by_name(builder, stack.diagram, station.diagram)
 
     period = scenario.controller.period
     parts = {"station": station.diagram, "controller_stack": stack.diagram}
     loggers = {}
     for log_name, part, port in LOGGED_PORTS:
-        if not parts[part].HasOutputPort(port):
+        if log_name in loggers or not parts[part].HasOutputPort(port):
             continue
         sink = LogVectorOutput(parts[part].GetOutputPort(port), builder, period)
         sink.set_name(f"log_{log_name}")
@@ -121,6 +119,15 @@ def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
     diagram = builder.Build()
     diagram.set_name(f"opspace_{scenario.robot}")
     return RunDiagram(diagram, station, stack, loggers, visualizer, meshcat)
+
+
+def _connect_by_name(builder, source, sink) -> None:
+    """Connects every output of ``source`` to the input of ``sink`` that has
+    its name: the station and the stack join by their exported ports."""
+    for i in range(sink.num_input_ports()):
+        name = sink.get_input_port(i).get_name()
+        if source.HasOutputPort(name):
+            builder.Connect(source.GetOutputPort(name), sink.get_input_port(i))
 
 
 def simulate(

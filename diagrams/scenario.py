@@ -22,11 +22,16 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import MultibodyPlantConfig
 
 from opspace.analysis import trajectories as tr
+from opspace.systems.base_velocity_interface import BaseLinkConfig
+from opspace.systems.base_velocity_servo import BaseServoConfig
 from opspace.systems.force_torque_sensor import ForceTorqueSensorConfig
 from opspace.systems.operational_space_controller import (
     OperationalSpaceControllerConfig,
 )
 from opspace.systems.singularity_handler import SingularityHandlerConfig
+
+#: The XR4000's planar joints (models/xr4000.urdf), in the servo's order.
+BASE_JOINTS = ("base_x", "base_y", "base_theta")
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "apps" / "scenarios"
 SCENARIO_SUFFIX = ".scenario.yaml"
@@ -352,9 +357,59 @@ class ControllerModelConfig:
 
     # Every body's mass and inertia are multiplied by this (1 = exact).
     mass_scale: float = 1.0
+    # Joints whose rows and columns of the inertia matrix the controller
+    # keeps diagonal only (§8.3: the XR4000 base's, "only modelled as having
+    # diagonal terms").
+    diagonal_inertia_joints: list[str] = field(default_factory=list)
 
     def validate(self, prefix: str) -> None:
         _positive(f"{prefix}.mass_scale", self.mass_scale)
+
+
+@dataclass
+class BaseConfig:
+    """A velocity-controlled mobile base (§8.2–8.3): its joints get no torque
+    from the controller; the base part of δq (Table 8.1) goes over the link
+    to the base's own velocity servo."""
+
+    link: BaseLinkConfig = field(default_factory=BaseLinkConfig)
+    servo: BaseServoConfig = field(default_factory=BaseServoConfig)
+    # The base's joints, in the order of the servo's axes (x, y, θ).
+    joints: list[str] = field(default_factory=lambda: list(BASE_JOINTS))
+
+    def validate(self, prefix: str) -> None:
+        try:
+            self.link.validate(f"{prefix}.link")
+            self.servo.validate(f"{prefix}.servo")
+        except ValueError as error:
+            raise ScenarioError(str(error)) from None
+        if len(self.joints) != 3:
+            raise ScenarioError(f"{prefix}.joints needs the 3 base joints (x, y, θ)")
+
+
+@dataclass
+class BaseEllipse:
+    """A null-space posture target in which the base runs an ellipse from
+    its initial position (§8.5.1), one lap (or `laps`) at rest at both ends."""
+
+    # Semi-axes [m] along the two joints; the base starts at the vertex of
+    # the first: a > 0 puts the ellipse on the -x side of the start, a < 0
+    # on the +x side (towards a tool ahead of the base).
+    semi_axes: list[float] = field(default_factory=lambda: [-0.2, 0.07])
+    period: float = 30.0  # lap time [s]
+    start_time: float = 0.5  # [s]
+    laps: int = 1
+    joints: list[str] = field(default_factory=lambda: ["base_x", "base_y"])
+
+    def validate(self, prefix: str) -> None:
+        _length(f"{prefix}.semi_axes", self.semi_axes, 2)
+        for value in self.semi_axes:
+            _finite(f"{prefix}.semi_axes", value)
+        _positive(f"{prefix}.period", self.period)
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        if not 1 <= self.laps <= 1000:
+            raise ScenarioError(f"{prefix}.laps must be 1..1000, got {self.laps}")
+        _length(f"{prefix}.joints", self.joints, 2)
 
 
 @dataclass
@@ -404,6 +459,11 @@ class Scenario:
     # The singularity handler of ch. 5–6 between the references and the
     # controller; absent (null) by default: the plain OSF.
     singularity_handler: SingularityHandlerConfig | None = None
+    # A velocity-controlled mobile base (ch. 8); absent: every joint is
+    # torque controlled.
+    base: BaseConfig | None = None
+    # A moving target for the controller's null-space posture (§8.5.1).
+    posture_reference: BaseEllipse | None = None
 
     def validate(self) -> None:
         """Raises ScenarioError naming the first bad field. Each section
@@ -429,6 +489,10 @@ class Scenario:
         except ValueError as error:
             raise ScenarioError(str(error)) from None
         self.controller_model.validate("controller_model")
+        if self.base is not None:
+            self.base.validate("base")
+        if self.posture_reference is not None:
+            self.posture_reference.validate("posture_reference")
         self.trajectory.validate("trajectory")
         self.force.validate("force")
         self.environment.validate("environment")

@@ -12,6 +12,10 @@ Exported ports (:data:`STATION_INPUTS`, :data:`STATION_OUTPUTS`):
 
 =========================== ==================================================
 ``robot.actuation``         in: generalized force on every joint [N m, N]
+                            (or, with a velocity-controlled base:)
+``arm.actuation``           in: the arm's joint torques [N m]
+``base.velocity_command``   in: the base's velocity command [m/s, m/s, rad/s]
+                            into its servo (``BaseVelocityServo``)
 ``robot.state``             out: [q; v] of the plant
 ``ft_sensor.wrench_measured`` out: the F/T reading, [f; m] at S in S (the
                             environment on the tool, filtered, with noise)
@@ -42,10 +46,11 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import RandomSource
+from pydrake.systems.primitives import Adder, MatrixGain, RandomSource
 
 from opspace.diagrams.robots import add_robot, get_robot, make_robot_plant, pose_to_q
 from opspace.diagrams.scenario import Scenario, ScenarioError
+from opspace.systems.base_velocity_servo import BaseVelocityServo
 from opspace.systems.force_torque_sensor import ForceTorqueSensor
 from opspace.systems.frame_pose import FramePose
 from opspace.systems.true_contact_wrench import TrueContactWrench
@@ -156,6 +161,62 @@ def add_surfaces(scenario: Scenario, plant, p_WT0: np.ndarray) -> list[Surface]:
     return faces
 
 
+def base_joint_indices(scenario: Scenario, plant) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity indices of the base joints, of the other joints)."""
+    names = scenario.base.joints
+    for name in names:
+        if not plant.HasJointNamed(name):
+            raise ScenarioError(
+                f"base.joints: robot '{scenario.robot}' has no joint '{name}' "
+                "(a velocity-controlled base needs a mobile robot, e.g. "
+                "puma560_xr4000)"
+            )
+    base = np.array([plant.GetJointByName(n).velocity_start() for n in names])
+    others = np.array([i for i in range(plant.num_velocities()) if i not in base])
+    return base, others
+
+
+def _add_actuation(builder, scenario: Scenario, plant) -> list:
+    """The station's actuation inputs: ``robot.actuation`` on every joint,
+    or, with a velocity-controlled base, ``arm.actuation`` on the arm's
+    joints and ``base.velocity_command`` into the base's servo (whose forces
+    move the base's joints)."""
+    if scenario.base is None:
+        return [(plant.get_actuation_input_port(), "robot.actuation")]
+    base, arm = base_joint_indices(scenario, plant)
+    nv = plant.num_velocities()
+    limits = np.array(
+        [
+            plant.get_joint_actuator(i).effort_limit()
+            for i in plant.GetJointActuatorIndices()
+        ]
+    )
+    servo = builder.AddNamedSystem(
+        "base_servo",
+        BaseVelocityServo(plant.num_positions(), nv, base, limits[base],
+                          scenario.base.servo),
+    )  # fmt: skip
+    builder.Connect(plant.get_state_output_port(), servo.GetInputPort("state"))
+    # u = S_base F_servo + S_arm τ_arm (B = I: actuators in joint order).
+    to_u = builder.AddNamedSystem("actuation_mux", Adder(2, nv))
+    S_base = np.zeros((nv, base.size))
+    S_base[base, np.arange(base.size)] = 1.0
+    S_arm = np.zeros((nv, arm.size))
+    S_arm[arm, np.arange(arm.size)] = 1.0
+    place_base = builder.AddNamedSystem("place_base_forces", MatrixGain(S_base))
+    place_arm = builder.AddNamedSystem("place_arm_torques", MatrixGain(S_arm))
+    builder.Connect(
+        servo.GetOutputPort("generalized_force"), place_base.get_input_port()
+    )
+    builder.Connect(place_base.get_output_port(), to_u.get_input_port(0))
+    builder.Connect(place_arm.get_output_port(), to_u.get_input_port(1))
+    builder.Connect(to_u.get_output_port(), plant.get_actuation_input_port())
+    return [
+        (place_arm.get_input_port(), "arm.actuation"),
+        (servo.GetInputPort("velocity_command"), "base.velocity_command"),
+    ]
+
+
 def make_station(scenario: Scenario) -> Station:
     """The station of ``scenario`` (see the module docstring).
 
@@ -182,6 +243,8 @@ def make_station(scenario: Scenario) -> Station:
             f"robot '{scenario.robot}': this station needs one actuator per joint "
             "in joint order (fixed-base arms)"
         )
+
+    actuation = _add_actuation(builder, scenario, plant)
 
     sensor = builder.AddNamedSystem(
         "ft_sensor", ForceTorqueSensor(plant, scenario.sensor)
@@ -218,7 +281,8 @@ def make_station(scenario: Scenario) -> Station:
         plant.get_body_poses_output_port(), tool_pose.GetInputPort("body_poses")
     )
 
-    builder.ExportInput(plant.get_actuation_input_port(), "robot.actuation")
+    for port, name in actuation:
+        builder.ExportInput(port, name)
     for port, name in (
         (plant.get_state_output_port(), "robot.state"),
         (sensor.GetOutputPort("wrench_measured"), "ft_sensor.wrench_measured"),

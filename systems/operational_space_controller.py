@@ -12,6 +12,7 @@
     - wrench_measured
     - tau0 (optional)
     - dq0 (optional)
+    - posture_desired (optional)
     - task_reduction (optional)
     - virtual_joints (optional)
     output_ports:
@@ -128,6 +129,10 @@ class OperationalSpaceControllerConfig:
     posture_kp: float = 0.0  # [1/s²]
     posture_kd: float = 0.0  # [1/s]
     posture_q: list[float] = field(default_factory=list)  # [rad, m]
+    # Per-joint weights of the posture potential (empty: 1 on every joint):
+    # v0 = ½ Σ w_i (kp (q_i - q_d,i)² ...), e.g. only the PUMA's first joint
+    # for eq. 8.5, only the base's for the base ellipse of §8.5.1.
+    posture_weights: list[float] = field(default_factory=list)
     # Velocity dual (Table 8.1): δx = Ω (V_d - velocity_gain e).
     velocity_gain: float = 10.0  # [1/s]
     # Clip τ to the actuators' effort limits.
@@ -176,6 +181,10 @@ class OperationalSpaceController(LeafSystem):
             output; the ``virtual_joints`` input must then carry k columns.
         controller_context: optional context of ``controller_plant`` carrying
             modified parameters (e.g. scaled masses); default its default one.
+        diagonal_inertia_indices: generalized velocities whose rows and
+            columns of A keep only their diagonal (§8.3: "the inertia matrix
+            A used for the NOMAD base is only modelled as having diagonal
+            terms"), couplings to the other joints included.
     """
 
     def __init__(
@@ -184,6 +193,7 @@ class OperationalSpaceController(LeafSystem):
         config: OperationalSpaceControllerConfig | None = None,
         num_virtual_joints: int = 0,
         controller_context=None,
+        diagonal_inertia_indices=(),
     ):
         super().__init__()
         self._config = config = config or OperationalSpaceControllerConfig()
@@ -237,6 +247,17 @@ class OperationalSpaceController(LeafSystem):
             raise ValueError(
                 f"controller.posture_q needs {nq} values, got {self._posture_q.size}"
             )
+        self._posture_w = np.ones(nv)
+        if config.posture_weights:
+            if len(config.posture_weights) != nv:
+                raise ValueError(
+                    f"controller.posture_weights needs {nv} values, got "
+                    f"{len(config.posture_weights)}"
+                )
+            self._posture_w = np.asarray(config.posture_weights, dtype=float)
+        # Rows and columns of A that the controller's model keeps diagonal
+        # only (§8.3: the XR4000's inertia).
+        self._diagonal = np.asarray(diagonal_inertia_indices, dtype=int)
 
         # Inputs.
         self._state_port = self.DeclareVectorInputPort("estimated_state", nq + nv)
@@ -249,6 +270,7 @@ class OperationalSpaceController(LeafSystem):
         self._F_port = self.DeclareVectorInputPort("wrench_measured", 6)
         self._tau0_port = self.DeclareVectorInputPort("tau0", nv)
         self._dq0_port = self.DeclareVectorInputPort("dq0", nv)
+        self._posture_port = self.DeclareVectorInputPort("posture_desired", nq + nv)
         self._reduction_port = self.DeclareAbstractInputPort(
             "task_reduction", AbstractValue.Make(_NoReduction())
         )
@@ -312,6 +334,11 @@ class OperationalSpaceController(LeafSystem):
         J = ts.jacobian(plant, pc, self._frame_T)
         Jdot_v = ts.jacobian_dot_times_v(plant, pc, self._frame_T)
         A = ts.mass_matrix(plant, pc)
+        if self._diagonal.size:
+            d = A[self._diagonal, self._diagonal].copy()
+            A[self._diagonal, :] = 0.0
+            A[:, self._diagonal] = 0.0
+            A[self._diagonal, self._diagonal] = d
         b = ts.coriolis_vector(plant, pc)
         g = ts.gravity_vector(plant, pc)
         V_WT = J @ v
@@ -356,12 +383,21 @@ class OperationalSpaceController(LeafSystem):
         else:
             f_ff = np.zeros(6)
 
-        # Null space (5.3) and the velocity dual's inputs.
+        # Null space (5.3) and the velocity dual's inputs. The posture's
+        # target moves when ``posture_desired`` = [q_d; v_d] is connected.
+        v_d = None
+        if self._posture_port.HasValue(context):
+            reference = self._posture_port.Eval(context)
+            q_d, v_d = reference[: self._nq], reference[self._nq :]
         if self._posture:
-            q_err = q - q_d
-            tau0 = A @ (cfg.posture_kp * q_err + cfg.posture_kd * v)
+            w = self._posture_w
+            q_err = w * (q - q_d)
+            v_err = w * (v if v_d is None else v - v_d)
+            tau0 = A @ (cfg.posture_kp * q_err + cfg.posture_kd * v_err)
             tau0 *= -1.0
             dq0 = -cfg.posture_kp * q_err
+            if v_d is not None:
+                dq0 += w * v_d
         else:
             tau0, dq0 = np.zeros(self._nv), np.zeros(self._nv)
         if self._tau0_port.HasValue(context):

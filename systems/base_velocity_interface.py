@@ -1,0 +1,108 @@
+"""BaseVelocityInterface: the link from the arm's controller to the
+velocity-controlled base (thesis §8.2–8.3).
+
+.. pydrake_system::
+
+    name: BaseVelocityInterface
+    input_ports:
+    - velocity_command
+    output_ports:
+    - base_velocity_command
+
+The controller computes δq for every joint at the arm's rate (Table 8.1);
+the base's computer takes its part at its own, slower rate (default 200 Hz,
+§8.2) over a TCP/IP link (§8.3). So: at each tick t_k = k T_b of the base's
+clock the base part of δq is sampled; that sample reaches the base's servo
+at t_k + delay and is held until the next one arrives. The output is the
+command the servo sees: the latest sample with t_k ≤ t − delay (zero before
+the first arrives).
+
+The samples in flight are the system's discrete state (a ring of the last
+ones and their stamps), so that a delay longer than T_b works.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+
+@dataclass
+class BaseLinkConfig:
+    """The base's computer and the link to it (§8.2–8.3)."""
+
+    # The base's command rate [Hz] (§8.2: "e.g. 200 Hz").
+    rate: float = 200.0
+    # Latency of the TCP/IP link [s]. The thesis gives none; 4 ms is a
+    # plausible round trip on a dedicated 100 Mbit/s link with two PCs'
+    # network stacks in it (stated, not measured).
+    delay: float = 0.004
+
+    def validate(self, prefix: str = "base.link") -> None:
+        if not (math.isfinite(self.rate) and 0 < self.rate <= 10000):
+            raise ValueError(f"{prefix}.rate must be in (0, 10000] Hz, got {self.rate}")
+        if not (math.isfinite(self.delay) and 0 <= self.delay <= 1.0):
+            raise ValueError(f"{prefix}.delay must be in [0, 1] s, got {self.delay}")
+
+
+class BaseVelocityInterface(LeafSystem):
+    """See the module docstring.
+
+    Args:
+        num_velocities: n, the size of the controller's δq.
+        base_indices: the entries of δq that belong to the base, in order.
+        config: a :class:`BaseLinkConfig`.
+    """
+
+    def __init__(self, num_velocities: int, base_indices, config: BaseLinkConfig):
+        super().__init__()
+        config.validate()
+        self._config = config
+        self._indices = np.asarray(base_indices, dtype=int)
+        self._k = k = self._indices.size
+        self._period = 1.0 / config.rate
+        # Slots enough for every sample still in flight, plus the one held.
+        self._slots = int(math.ceil(config.delay / self._period)) + 2
+        self._input = self.DeclareVectorInputPort("velocity_command", num_velocities)
+        # [stamp, command...] per slot; stamps -inf mark empty slots.
+        initial = np.zeros(self._slots * (1 + k))
+        initial[:: 1 + k] = -np.inf
+        self._ring = self.DeclareDiscreteState(initial)
+        self._next = self.DeclareDiscreteState(1)  # the slot the next sample takes
+        self.DeclareVectorOutputPort("base_velocity_command", k, self._calc_output)
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=self._period, offset_sec=0.0, update=self._sample
+        )
+
+    @property
+    def config(self) -> BaseLinkConfig:
+        return self._config
+
+    @property
+    def period(self) -> float:
+        """T_b, the base's clock period [s]."""
+        return self._period
+
+    def _sample(self, context, discrete_state) -> None:
+        k = self._k
+        ring = discrete_state.get_mutable_value(self._ring)
+        slot = int(context.get_discrete_state(self._next).GetAtIndex(0))
+        row = slot * (1 + k)
+        ring[row] = context.get_time()
+        ring[row + 1 : row + 1 + k] = self._input.Eval(context)[self._indices]
+        discrete_state.get_mutable_value(self._next)[0] = (slot + 1) % self._slots
+
+    def _calc_output(self, context, output) -> None:
+        k = self._k
+        ring = (
+            context.get_discrete_state(self._ring).value().reshape(self._slots, 1 + k)
+        )
+        # A sample is delivered once its stamp is `delay` old (to 1 ns, so
+        # that a delay of exactly n periods lands on the base's tick).
+        arrived = ring[:, 0] <= context.get_time() - self._config.delay + 1e-9
+        if not arrived.any():
+            output.SetFromVector(np.zeros(k))
+            return
+        latest = int(np.argmax(np.where(arrived, ring[:, 0], -np.inf)))
+        output.SetFromVector(ring[latest, 1:])

@@ -1,0 +1,113 @@
+"""BaseVelocityServo: a model of the Nomad XR4000's own velocity servo.
+
+.. pydrake_system::
+
+    name: BaseVelocityServo
+    input_ports:
+    - velocity_command
+    - state
+    output_ports:
+    - generalized_force
+
+The XR4000 takes only high-level velocity commands for its planar motion
+(thesis §8.2); underneath, its computer servos eight motors at 500 Hz
+(reference/README.md). Modelled here on the three planar joints
+(base_x, base_y, base_theta) as a velocity loop with an acceleration and a
+force limit, sampled at the servo's rate:
+
+    a = clip(k_v (v_c − v) + k_i ∫(v_c − v) dt, ±a_max)
+    F = clip(m̂ a, ±F_max)
+
+with m̂ the servo's own estimate of what it moves (the base with the arm on
+it), F_max the model's effort limits (600 N, 600 N, 150 N m; assumed, see
+models/xr4000.urdf), and an integrator that holds while F saturates. The
+arm's reaction on the base is a disturbance this loop rejects.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+
+@dataclass
+class BaseServoConfig:
+    """Parameters of the base's velocity servo (assumed: the thesis and the
+    public sources give none but the 500 Hz rate)."""
+
+    rate: float = 500.0  # [Hz]
+    # Velocity-loop gains [1/s] and [1/s²] per joint (x, y, θ).
+    kv: list[float] = field(default_factory=lambda: [40.0, 40.0, 40.0])
+    ki: list[float] = field(default_factory=lambda: [400.0, 400.0, 400.0])
+    # Acceleration limit [m/s², m/s², rad/s²].
+    acceleration_limit: list[float] = field(default_factory=lambda: [1.5, 1.5, 3.0])
+    # What the servo thinks it moves [kg, kg, kg m²]: the base (120 kg,
+    # Iz 5.8) with the arm and tool on it (about 50 kg, Iz about 5 kg m²).
+    mass_estimate: list[float] = field(default_factory=lambda: [170.0, 170.0, 11.0])
+
+    def validate(self, prefix: str = "base.servo") -> None:
+        if not (math.isfinite(self.rate) and 0 < self.rate <= 100000):
+            raise ValueError(f"{prefix}.rate must be in (0, 1e5] Hz, got {self.rate}")
+        for name in ("kv", "ki", "acceleration_limit", "mass_estimate"):
+            values = getattr(self, name)
+            if len(values) != 3:
+                raise ValueError(f"{prefix}.{name} needs 3 values (x, y, θ)")
+            if not all(math.isfinite(v) and v >= 0 for v in values):
+                raise ValueError(f"{prefix}.{name} must be ≥ 0, got {values}")
+        for name in ("acceleration_limit", "mass_estimate"):
+            if not all(v > 0 for v in getattr(self, name)):
+                raise ValueError(f"{prefix}.{name} must be > 0")
+
+
+class BaseVelocityServo(LeafSystem):
+    """See the module docstring.
+
+    Args:
+        num_positions, num_velocities: of the plant whose state feeds ``state``.
+        base_velocity_indices: the base joints' entries of v (x, y, θ).
+        force_limits: F_max per base joint [N, N, N m].
+        config: a :class:`BaseServoConfig`.
+    """
+
+    def __init__(self, num_positions, num_velocities, base_velocity_indices,
+                 force_limits, config: BaseServoConfig):  # fmt: skip
+        super().__init__()
+        config.validate()
+        self._config = config
+        self._nq = num_positions
+        self._indices = np.asarray(base_velocity_indices, dtype=int)
+        self._F_max = np.asarray(force_limits, dtype=float)
+        self._kv = np.asarray(config.kv, float)
+        self._ki = np.asarray(config.ki, float)
+        self._a_max = np.asarray(config.acceleration_limit, float)
+        self._m = np.asarray(config.mass_estimate, float)
+        self._period = 1.0 / config.rate
+        self._command = self.DeclareVectorInputPort("velocity_command", 3)
+        self._state = self.DeclareVectorInputPort(
+            "state", num_positions + num_velocities
+        )
+        self._force = self.DeclareDiscreteState(3)
+        self._integral = self.DeclareDiscreteState(3)
+        self.DeclareStateOutputPort("generalized_force", self._force)
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=self._period, offset_sec=0.0, update=self._update
+        )
+
+    @property
+    def config(self) -> BaseServoConfig:
+        return self._config
+
+    def _update(self, context, discrete_state) -> None:
+        v = self._state.Eval(context)[self._nq + self._indices]
+        error = self._command.Eval(context) - v
+        integral = context.get_discrete_state(self._integral).value()
+        a = np.clip(self._kv * error + self._ki * integral, -self._a_max, self._a_max)
+        F_raw = self._m * a
+        F = np.clip(F_raw, -self._F_max, self._F_max)
+        # Conditional integration: hold the integral on a saturated axis.
+        free = (np.abs(F_raw) < self._F_max) & (np.abs(a) < self._a_max)
+        discrete_state.get_mutable_value(self._integral)[:] = (
+            integral + free * self._period * error
+        )
+        discrete_state.get_mutable_value(self._force)[:] = F
