@@ -100,3 +100,26 @@ def plot_singularities(out: Path, t, s, thresholds, inside, names, title) -> Pat
     plots[0, 0].set_title(f"{title}: singularity factors (dashed: ±s0)")
     plots[-1, 0].set_xlabel("time [s]")
     return _save(fig, out / "singularities.png")
+
+
+def plot_base(out: Path, t, base_q, base_v, base_command, title) -> Path:
+    """The base's path in the plane, and its velocity against the command
+    its servo got (after the link)."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    a1.plot(base_q[0], base_q[1], lw=1.2)
+    a1.plot(base_q[0, 0], base_q[1, 0], "go", label="start")
+    a1.set_xlabel("base x [m]")
+    a1.set_ylabel("base y [m]")
+    a1.set_aspect("equal", adjustable="datalim")
+    a1.grid(True, alpha=0.3)
+    a1.legend(fontsize=8)
+    a1.set_title(f"{title}: the base's path")
+    for i, name in enumerate(("x", "y")):
+        a2.plot(t, base_command[i], lw=1.0, ls="--", label=f"commanded v{name}")
+        a2.plot(t, base_v[i], lw=1.0, label=f"v{name}")
+    a2.set_xlabel("time [s]")
+    a2.set_ylabel("base velocity [m/s]")
+    a2.grid(True, alpha=0.3)
+    a2.legend(fontsize=8)
+    a2.set_title("servo: command (after the link) and velocity")
+    return _save(fig, out / "base.png")

@@ -125,6 +125,9 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
         arm = [i for i, j in enumerate(joints) if j not in scenario.base.joints]
         joints, limits = [joints[i] for i in arm], limits[arm]
     plots.plot_torques(out_dir, logs["tau_t"], logs["tau"], limits, joints, name)
+    if "base_q" in series:
+        plots.plot_base(out_dir, t, series["base_q"], series["base_v"],
+                        series["base_command"], name)  # fmt: skip
     if "s" in series:
         singularities = scenario.singularity_handler.singularities
         plots.plot_singularities(

@@ -145,6 +145,7 @@ def compute_metrics(
         error = command[:2] - x[iv[:2]]
         metrics["base_velocity_error_max"] = float(np.linalg.norm(error, axis=0).max())
         series["base_q"] = x[iq]
+        series["base_v"] = x[iv]
         series["base_command"] = command
     simulated = float(t[-1]) if t.size else 0.0
     metrics["simulated_time_s"] = simulated
