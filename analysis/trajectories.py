@@ -452,3 +452,39 @@ class JointEllipse:
         v[self.i] = -self.a * np.sin(phi) * phidot
         v[self.j] = self.b * np.cos(phi) * phidot
         return q, v
+
+
+class SineSweep:
+    """p(t) = p0 + v min(τ, T_d) + A sin(2π f τ), τ = t - t0 ≥ 0, per world
+    axis; fixed orientation (a polishing sweep: a drift along the work and a
+    sinusoid across it, §8.5.3's "sinusoidal tool motion").
+
+    Args:
+        X_WT_start: p0 and the orientation.
+        velocity_W: v [m/s]; amplitude_W: A [m]; frequency: f [Hz].
+        start_time: t0 [s]; drift_time: T_d [s], after which only the
+            sinusoid goes on.
+    """
+
+    def __init__(self, X_WT_start, velocity_W, amplitude_W, frequency,
+                 start_time=0.0, drift_time=1e9):  # fmt: skip
+        self.X_start = X_WT_start
+        self.v = np.asarray(velocity_W, float).reshape(3)
+        self.A = np.asarray(amplitude_W, float).reshape(3)
+        self.omega = 2.0 * np.pi * float(frequency)
+        self.start_time, self.drift_time = float(start_time), float(drift_time)
+
+    def evaluate(self, t: float) -> TaskSample:
+        tau = max(t - self.start_time, 0.0)
+        drifting = 0.0 < tau < self.drift_time
+        p = self.X_start.translation() + self.v * min(tau, self.drift_time)
+        p = p + self.A * np.sin(self.omega * tau)
+        v = (self.v if drifting else np.zeros(3)) + (
+            self.A * self.omega * np.cos(self.omega * tau) if tau > 0 else 0.0
+        )
+        a = -self.A * self.omega**2 * np.sin(self.omega * tau)
+        return TaskSample(
+            RigidTransform(self.X_start.rotation(), p),
+            np.concatenate([v, np.zeros(3)]),
+            np.concatenate([a, np.zeros(3)]),
+        )

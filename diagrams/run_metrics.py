@@ -14,6 +14,56 @@ from opspace.diagrams.station import Station
 from opspace.systems.operational_space_controller import Diagnostics
 
 
+def _one_dof_joints(plant) -> list[str]:
+    return [
+        plant.get_joint(i).name()
+        for i in plant.GetJointIndices()
+        if plant.get_joint(i).num_velocities() == 1
+    ]
+
+
+def _det_J_arm(plant, tool, q, arm_joints, every: int = 10):
+    """det of the 6 × 6 Jacobian of the arm alone (its columns of the tool's
+    J: Fig. 8.8), every ``every`` samples; (min |det|, the series)."""
+    from opspace.analysis import task_space as ts
+
+    context = plant.CreateDefaultContext()
+    columns = [plant.GetJointByName(j).velocity_start() for j in arm_joints]
+    dets = np.full(q.shape[1], np.nan)
+    for k in range(0, q.shape[1], every):
+        plant.SetPositions(context, q[:, k])
+        dets[k] = np.linalg.det(ts.jacobian(plant, context, tool)[:, columns])
+    valid = dets[np.isfinite(dets)]
+    return (float(np.abs(valid).min()) if valid.size else None), dets
+
+
+def canopy_figures(t, canopy, p_WT, in_contact, f_true_T, F_desired_T, scenario,
+                   metrics) -> dict:  # fmt: skip
+    """The canopy's figures: the normal force in its band after contact
+    settles, the share of the canopy the pad touched, the tangential error."""
+    m = scenario.metrics
+    out = {}
+    if in_contact.any():
+        first = t[np.argmax(in_contact)]
+        settled = t >= first + m.settle_time
+        error = np.abs(f_true_T[2] - F_desired_T[2])
+        window = settled & in_contact
+        out["normal_force_in_band_fraction"] = (
+            float(np.mean(error[window] <= m.force_band)) if window.any() else None
+        )
+        out["normal_force_error_settled_max_N"] = (
+            float(error[settled].max()) if settled.any() else None
+        )
+        out["canopy_coverage_fraction"] = canopy.coverage(
+            p_WT[:, in_contact], pad_radius=0.045
+        )
+    else:
+        out["canopy_coverage_fraction"] = 0.0
+    # The motion axes are the tool's x, y (and z rotation): the tangential error.
+    out["tangential_error_max_m"] = metrics["position_error_max_m"]
+    return out
+
+
 def compute_metrics(
     scenario: Scenario,
     station: Station,
@@ -115,6 +165,14 @@ def compute_metrics(
         )
         in_contact = np.linalg.norm(f_true_T[:3], axis=0) > m.contact_threshold
         normals = [station.surfaces[0].normal_W] * t.size if station.surfaces else []
+        if station.canopy is not None:
+            normals = [station.canopy.normal(p_WT[:, k]) for k in range(t.size)]
+            metrics.update(
+                canopy_figures(
+                    t, station.canopy, p_WT, in_contact, f_true_T,
+                    aligned["F_desired"], scenario, metrics,
+                )
+            )  # fmt: skip
         if normals:
             metrics["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
                 R_WT, normals, in_contact
@@ -133,6 +191,11 @@ def compute_metrics(
         series["s"] = s_values
         series["inside"] = inside
         series["weight"] = handler[2 * len(singularities)]
+    arm_joints = [j for j in _one_dof_joints(plant) if not j.startswith("base_")]
+    if len(arm_joints) == 6 and plant.num_velocities() > 6:
+        metrics["det_J_arm_min_abs"], series["det_J_arm"] = _det_J_arm(
+            plant, tool, x[:nq], arm_joints
+        )
     if scenario.base is not None and "base_command" in logs:
         base = [plant.GetJointByName(j) for j in scenario.base.joints]
         iq = [j.position_start() for j in base]

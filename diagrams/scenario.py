@@ -227,8 +227,37 @@ class QuinticToPose:
         )
 
 
+@dataclass
+class SineSweep:
+    """A polishing sweep: p(t) = p0 + v (t - t0) + A sin(2π f (t - t0)) per
+    world axis, from the initial pose, at a fixed orientation."""
+
+    start_time: float = 0.0  # [s]
+    velocity: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m/s]
+    amplitude: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m]
+    frequency: float = 0.1  # [Hz]
+    # The drift stops after this long [s] (the sweep goes on in place).
+    drift_time: float = 1.0e9
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _length(f"{prefix}.velocity", self.velocity, 3)
+        _length(f"{prefix}.amplitude", self.amplitude, 3)
+        _nonnegative(f"{prefix}.frequency", self.frequency)
+        _positive(f"{prefix}.drift_time", self.drift_time)
+
+    def make(self, start: ReferenceStart) -> tr.SineSweep:
+        """The reference, from the robot's initial state."""
+        return tr.SineSweep(
+            start.X_WT0, self.velocity, self.amplitude, self.frequency,
+            self.start_time, self.drift_time,
+        )  # fmt: skip
+
+
 #: The trajectory variants; YAML selects one by its tag.
-TrajectoryConfig = Hold | Quintic | Ellipse | Sinusoid | JointPath | QuinticToPose
+TrajectoryConfig = (
+    Hold | Quintic | Ellipse | Sinusoid | JointPath | QuinticToPose | SineSweep
+)
 
 
 # --------------------------------------------------------------------------
@@ -343,12 +372,55 @@ class SurfaceConfig:
 
 
 @dataclass
+class CanopyConfig:
+    """An aircraft canopy on its jig: the upper half of an ellipsoid welded
+    to the world, its axes along the world's (a doubly curved shell; the
+    controller knows nothing of it). Placed so that the point of its surface
+    at `tool_over` (x, y from its centre) lies `gap_below_tool` under the
+    tool's initial position."""
+
+    name: str = "canopy"
+    # Semi-axes [m] along world x (length), y (width), z (height): 2.4 m x
+    # 0.9 m x 0.35 m, about a fighter's canopy, longer than the PUMA reaches.
+    semi_axes: list[float] = field(default_factory=lambda: [1.2, 0.45, 0.35])
+    tool_over: list[float] = field(default_factory=lambda: [0.0, 0.0])  # [m]
+    gap_below_tool: float = 0.003  # [m]
+    # Contact, as a surface's: rigid hydroelastic (the pad is compliant).
+    compliant: bool = False
+    hydroelastic_modulus: float = 1.0e7  # [Pa], when compliant
+    friction: float = 0.3
+    relaxation_time: float = 0.1  # [s], sap
+    hunt_crossley_dissipation: float = 5.0  # [s/m]
+
+    def validate(self, prefix: str) -> None:
+        _length(f"{prefix}.semi_axes", self.semi_axes, 3)
+        if not all(math.isfinite(v) and 0.05 <= v <= 10 for v in self.semi_axes):
+            raise ScenarioError(
+                f"{prefix}.semi_axes must be in [0.05, 10] m, got {self.semi_axes}"
+            )
+        _length(f"{prefix}.tool_over", self.tool_over, 2)
+        a, b, _ = self.semi_axes
+        x, y = self.tool_over
+        if not (x / a) ** 2 + (y / b) ** 2 < 0.95:
+            raise ScenarioError(
+                f"{prefix}.tool_over {self.tool_over} is not over the canopy"
+            )
+        _finite(f"{prefix}.gap_below_tool", self.gap_below_tool)
+        _positive(f"{prefix}.hydroelastic_modulus", self.hydroelastic_modulus)
+        for name in ("friction", "relaxation_time", "hunt_crossley_dissipation"):
+            _nonnegative(f"{prefix}.{name}", getattr(self, name))
+
+
+@dataclass
 class EnvironmentConfig:
     surfaces: list[SurfaceConfig] = field(default_factory=list)
+    canopy: CanopyConfig | None = None
 
     def validate(self, prefix: str) -> None:
         for i, surface in enumerate(self.surfaces):
             surface.validate(f"{prefix}.surfaces[{i}]")
+        if self.canopy is not None:
+            self.canopy.validate(f"{prefix}.canopy")
 
 
 @dataclass

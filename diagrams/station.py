@@ -41,6 +41,7 @@ from pydrake.geometry import (
     AddContactMaterial,
     AddRigidHydroelasticProperties,
     Box,
+    Ellipsoid,
     ProximityProperties,
 )
 from pydrake.math import RigidTransform
@@ -48,6 +49,7 @@ from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, RandomSource
 
+from opspace.analysis.canopy import Canopy
 from opspace.diagrams.robots import add_robot, get_robot, make_robot_plant, pose_to_q
 from opspace.diagrams.scenario import Scenario, ScenarioError
 from opspace.systems.base_velocity_servo import BaseVelocityServo
@@ -88,6 +90,7 @@ class Station:
     q0: np.ndarray  # the robot's initial configuration
     X_WT0: RigidTransform  # the operational frame's initial pose
     surfaces: list[Surface]
+    canopy: Canopy | None = None  # its geometry, for the metrics
 
     def set_initial_state(self, root_context) -> None:
         """Puts the robot at ``q0`` (at rest) in a context of the root
@@ -217,6 +220,48 @@ def _add_actuation(builder, scenario: Scenario, plant) -> list:
     ]
 
 
+def _properties(c) -> ProximityProperties:
+    """Hydroelastic contact properties of a surface or canopy config."""
+    props = ProximityProperties()
+    if c.compliant:
+        AddCompliantHydroelasticProperties(
+            resolution_hint=0.02, hydroelastic_modulus=c.hydroelastic_modulus,
+            properties=props,
+        )  # fmt: skip
+    else:
+        AddRigidHydroelasticProperties(resolution_hint=0.02, properties=props)
+    AddContactMaterial(
+        dissipation=c.hunt_crossley_dissipation,
+        friction=CoulombFriction(c.friction, c.friction),
+        properties=props,
+    )
+    props.AddProperty("material", "relaxation_time", c.relaxation_time)
+    return props
+
+
+def add_canopy(scenario: Scenario, plant, p_WT0: np.ndarray) -> Canopy | None:
+    """Registers the scenario's canopy (an ellipsoid's upper half shows; the
+    lower half is inside the jig) on the world body."""
+    c = scenario.environment.canopy
+    if c is None:
+        return None
+    a, b, h = c.semi_axes
+    x, y = c.tool_over
+    z_surface = h * np.sqrt(1.0 - (x / a) ** 2 - (y / b) ** 2)
+    center = np.array(
+        [p_WT0[0] - x, p_WT0[1] - y, p_WT0[2] - c.gap_below_tool - z_surface]
+    )
+    X_WC = RigidTransform(center)
+    shape = Ellipsoid(a, b, h)
+    plant.RegisterCollisionGeometry(
+        plant.world_body(), X_WC, shape, c.name, _properties(c)
+    )
+    plant.RegisterVisualGeometry(
+        plant.world_body(), X_WC, shape, c.name, np.array([0.75, 0.85, 0.95, 0.55])
+    )
+    return Canopy(center, np.array([a, b, h]))
+
+
 def make_station(scenario: Scenario) -> Station:
     """The station of ``scenario`` (see the module docstring).
 
@@ -236,6 +281,7 @@ def make_station(scenario: Scenario) -> Station:
             )
     q0, X_WT0 = initial_tool_pose(scenario)
     surfaces = add_surfaces(scenario, plant, X_WT0.translation())
+    canopy = add_canopy(scenario, plant, X_WT0.translation())
     plant.Finalize()
     B = plant.MakeActuationMatrix()
     if B.shape[0] != B.shape[1] or not np.allclose(B, np.eye(B.shape[0])):
@@ -303,4 +349,5 @@ def make_station(scenario: Scenario) -> Station:
         q0=q0,
         X_WT0=X_WT0,
         surfaces=surfaces,
+        canopy=canopy,
     )

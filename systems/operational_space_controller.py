@@ -118,11 +118,20 @@ class OperationalSpaceControllerConfig:
     force_ki: float = 5.0  # [(m/s²)/(N s)]
     force_kv: float = 40.0  # [1/s] velocity damping on the force axes
     force_integral_limit: float = 10.0  # [N s] anti-windup clamp per axis
+    # The same law on the axes under *moment* control (rx, ry, rz of T):
+    # [(rad/s²)/(N m)], [(rad/s²)/(N m s)], [1/s]; the moment integral's
+    # clamp [N m s].
+    moment_kp: float = 0.5
+    moment_ki: float = 5.0
+    moment_kv: float = 40.0
+    moment_integral_limit: float = 1.0
     # The integral only runs while the measured contact force exceeds this
     # [N] (no windup during the approach in free space).
     force_integral_threshold: float = 1.0
-    # Feed-forward on the force axes: "measured" (2.13, -Ω̄ f_sensor),
-    # "desired" (Ω̄ F_d) or "none".
+    # Feed-forward of the contact wrench: "measured" (-Ω̄ f_sensor, on the
+    # force axes only), "measured_all_axes" (2.13 as printed: -f_sensor
+    # unprojected, so that the contact friction on the motion axes is fed
+    # forward too), "desired" (Ω̄ F_d) or "none".
     force_feedforward: str = "measured"
     # Null-space posture (5.3): τ0 = -A (kp (q - q_d) + kd q̇); empty
     # posture_q means the initial configuration.
@@ -150,6 +159,10 @@ class OperationalSpaceControllerConfig:
             "force_kv",
             "force_integral_limit",
             "force_integral_threshold",
+            "moment_kp",
+            "moment_ki",
+            "moment_kv",
+            "moment_integral_limit",
             "posture_kp",
             "posture_kd",
             "velocity_gain",
@@ -163,9 +176,10 @@ class OperationalSpaceControllerConfig:
             raise ValueError(
                 f"{prefix}.motion_axes must be six 0/1 flags, got {self.motion_axes}"
             )
-        if self.force_feedforward not in ("measured", "desired", "none"):
+        modes = ("measured", "measured_all_axes", "desired", "none")
+        if self.force_feedforward not in modes:
             raise ValueError(
-                f"{prefix}.force_feedforward must be measured, desired or none, "
+                f"{prefix}.force_feedforward must be one of {', '.join(modes)}, "
                 f"got {self.force_feedforward!r}"
             )
 
@@ -233,9 +247,19 @@ class OperationalSpaceController(LeafSystem):
         self._effort_limit[rows] = limits[cols]
         self._sigma = np.asarray(config.motion_axes, dtype=float)
         self._force_axes = 1.0 - self._sigma
-        self._force_kp = config.force_kp * self._force_axes
-        self._force_ki = config.force_ki * self._force_axes
-        self._force_kv = config.force_kv * self._force_axes
+        translational = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+
+        def per_axis(force_gain, moment_gain):
+            gains = force_gain * translational + moment_gain * (1.0 - translational)
+            return gains * self._force_axes
+
+        self._force_kp = per_axis(config.force_kp, config.moment_kp)
+        self._force_ki = per_axis(config.force_ki, config.moment_ki)
+        self._force_kv = per_axis(config.force_kv, config.moment_kv)
+        self._integral_limit = (
+            config.force_integral_limit * translational
+            + config.moment_integral_limit * (1.0 - translational)
+        )
         self._posture = config.posture_kp != 0.0 or config.posture_kd != 0.0
         self._saturated_index = DIAGNOSTICS_NAMES.index("saturated")
         wn, zeta = config.natural_frequency, config.damping_ratio
@@ -370,14 +394,16 @@ class OperationalSpaceController(LeafSystem):
         in_contact = f_c @ f_c > cfg.force_integral_threshold**2
         if in_contact and not saturated_before:  # conditional integration
             I_f += cfg.period * e_f_T
-            np.minimum(I_f, cfg.force_integral_limit, out=I_f)
-            np.maximum(I_f, -cfg.force_integral_limit, out=I_f)
+            np.minimum(I_f, self._integral_limit, out=I_f)
+            np.maximum(I_f, -self._integral_limit, out=I_f)
         # f*_force = kp e_f + ki ∫e_f - kv V on the force axes (gains masked).
         f_star_force_T = self._force_kp * e_f_T + self._force_ki * I_f
         f_star_force_T -= self._force_kv * (R6.T @ V_WT)
         f_star = Omega @ f_star_motion + R6 @ f_star_force_T
         if cfg.force_feedforward == "measured":
             f_ff = R6 @ (force_axes * f_contact_T)
+        elif cfg.force_feedforward == "measured_all_axes":
+            f_ff = R6 @ f_contact_T
         elif cfg.force_feedforward == "desired":
             f_ff = R6 @ (force_axes * F_d_T)
         else:

@@ -1,0 +1,71 @@
+"""The canopy's geometry as plain functions: the upper half of an ellipsoid
+(x/a)² + (y/b)² + (z/c)² = 1 about a centre, its axes along the world's.
+
+Used by the metrics (the surface normal under the pad, the share of the
+canopy's area the pad touched) and tested against the analytic surface; the
+controller never sees any of it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Canopy:
+    """An ellipsoidal shell: centre p_WC (world) and semi-axes (a, b, c)."""
+
+    center_W: np.ndarray
+    semi_axes: np.ndarray
+
+    def height(self, x, y):
+        """z of the upper surface above (x, y) (world), NaN off the canopy."""
+        a, b, c = self.semi_axes
+        u = (np.asarray(x) - self.center_W[0]) / a
+        v = (np.asarray(y) - self.center_W[1]) / b
+        r = 1.0 - u * u - v * v
+        return np.where(
+            r >= 0.0, self.center_W[2] + c * np.sqrt(np.maximum(r, 0.0)), np.nan
+        )
+
+    def normal(self, p_W) -> np.ndarray:
+        """The outward unit normal at the surface point nearest above/below
+        p's (x, y) — the gradient of the ellipsoid's implicit function there."""
+        a, b, c = self.semi_axes
+        p = np.asarray(p_W, float)
+        z = self.height(p[0], p[1])
+        d = np.array([(p[0] - self.center_W[0]) / a**2,
+                      (p[1] - self.center_W[1]) / b**2,
+                      (z - self.center_W[2]) / c**2])  # fmt: skip
+        return d / np.linalg.norm(d)
+
+    def area_grid(self, spacing: float = 0.01):
+        """Cell centres (x, y) over the canopy's footprint and the surface
+        area of each cell, dA = sqrt(1 + z_x² + z_y²) dx dy (cells whose
+        slope exceeds 80° are left out: the jig's edge, not polished)."""
+        a, b, _ = self.semi_axes
+        xs = np.arange(-a + spacing / 2, a, spacing) + self.center_W[0]
+        ys = np.arange(-b + spacing / 2, b, spacing) + self.center_W[1]
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        Z = self.height(X, Y)
+        inside = np.isfinite(Z)
+        gx, gy = np.gradient(np.where(inside, Z, np.nan), spacing, spacing)
+        slope = np.sqrt(1.0 + gx**2 + gy**2)
+        keep = inside & np.isfinite(slope) & (slope < 1.0 / np.cos(np.radians(80)))
+        return X[keep], Y[keep], slope[keep] * spacing**2
+
+    def coverage(self, points_W, pad_radius: float, spacing: float = 0.01) -> float:
+        """The share of the canopy's area within ``pad_radius`` (in x, y) of
+        any of ``points_W`` (3 × N, the pad's contact points)."""
+        X, Y, dA = self.area_grid(spacing)
+        touched = np.zeros(X.shape, dtype=bool)
+        points = np.asarray(points_W, float)
+        if points.size == 0:
+            return 0.0
+        # Thin the points to one per half cell (they come at 1 kHz).
+        cells = np.unique(np.round(points[:2] / (spacing / 2)).astype(int), axis=1)
+        for cx, cy in (cells * (spacing / 2)).T:
+            touched |= (X - cx) ** 2 + (Y - cy) ** 2 <= pad_radius**2
+        return float(dA[touched].sum() / dA.sum())

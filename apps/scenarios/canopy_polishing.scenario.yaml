@@ -1,0 +1,45 @@
+# The main job (thesis §8.5.3, Figs. 8.7-8.8): the PUMA on the XR4000 polishes
+# an aircraft canopy it has never seen, keeping 10 N on it while the base
+# carries it along. The canopy is the upper half of a 2.4 m x 0.9 m x 0.35 m
+# ellipsoid (doubly curved, longer than the arm reaches), rigid; the pad is
+# compliant. The controller knows nothing of its shape: motion control on the
+# tool's x, y and rotation about z, 10 N along the tool's z, zero moment about
+# x and y, so that the pad turns to the surface by itself.
+#
+# The tool starts over the canopy's near side (21° slope), 3 mm above it, and
+# sweeps: 4 cm/s along the canopy (world x) with a ±12 cm, 0.1 Hz sinusoid
+# across it (world y), where the slope runs from 8° to 35°. The arm starts
+# with its forearm 21° from vertical and a nearly straight wrist, so that the
+# sweep crosses the arm's straight-wrist configuration (det J of the arm
+# alone through zero, Fig. 8.8), which on the mobile system is not singular
+# (s7 = s8 = s56 = 0 is, §8.4.2; here s56 and s7 stay away from 0).
+#
+# The base is velocity controlled (200 Hz, 4 ms link); a null-space posture
+# holds the arm near its start configuration (eq. 8.5's joint 4 among them),
+# so the base follows the tool along the canopy.
+description: "PUMA on the XR4000 polishing an unknown canopy at 10 N (the main job, Figs. 8.7-8.8)"
+robot: puma560_xr4000
+duration: 42.0
+initial: {q: [0, 0, 90, 0, -25, 181, 0, 3, 0]}
+controller:
+  motion_axes: [1, 1, 0, 0, 0, 1]
+  force_kp: 0.1
+  force_ki: 2.0
+  force_kv: 80.0
+  force_integral_limit: 2.0
+  moment_kp: 20.0
+  moment_ki: 100.0
+  moment_kv: 30.0
+  posture_kp: 10.0
+  posture_kd: 5.0
+  posture_weights: [0, 0, 0, 1, 1, 1, 1, 1, 1]
+controller_model:
+  diagonal_inertia_joints: [base_x, base_y, base_theta]
+trajectory: !SineSweep {start_time: 1.0, velocity: [0.04, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 40.0}
+force: !Steps {steps: [{time: 0.0, wrench: [0, 0, 10, 0, 0, 0]}]}
+environment:
+  canopy: {semi_axes: [1.2, 0.45, 0.35], tool_over: [-0.8, -0.2], gap_below_tool: 0.003}
+sensor:
+  noise_std: [0.1, 0.1, 0.1, 0.005, 0.005, 0.005]
+base: {}
+metrics: {force_band: 1.0, settle_time: 0.5}
