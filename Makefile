@@ -1,5 +1,6 @@
 # Two commands do all the set-up on a fresh clone (see README.md):
-#   make run    the main job (for now: the PUMA on the XR4000 in Meshcat)
+#   make run    the main job: the PUMA on the XR4000 polishing the canopy,
+#               live in Meshcat (the URL is printed), outputs in runs/
 #   make test   the test suite (and ruff)
 # Each creates the virtual environment .venv and installs opspace into it
 # (editable, with the dev extra) when it is missing or pyproject.toml changed.
@@ -17,7 +18,7 @@ $(VENV)/.installed: pyproject.toml
 	@touch $@
 
 run: $(VENV)/.installed
-	$(BIN)/opspace view puma560_xr4000
+	$(BIN)/opspace run canopy_polishing --meshcat --realtime
 
 test: $(VENV)/.installed
 	$(BIN)/ruff check .

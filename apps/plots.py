@@ -123,3 +123,40 @@ def plot_base(out: Path, t, base_q, base_v, base_command, title) -> Path:
     a2.legend(fontsize=8)
     a2.set_title("servo: command (after the link) and velocity")
     return _save(fig, out / "base.png")
+
+
+def plot_canopy(out: Path, canopy, p_WT, f_normal, in_contact, title) -> Path:
+    """The polished path on the canopy (top view), coloured by the contact
+    force, over the canopy's height map."""
+    a, b, _ = canopy.semi_axes
+    cx, cy = canopy.center_W[:2]
+    xs = np.linspace(cx - a, cx + a, 240)
+    ys = np.linspace(cy - b, cy + b, 120)
+    X, Y = np.meshgrid(xs, ys)
+    Z = canopy.height(X, Y)
+    fig, ax = plt.subplots(figsize=(10, 4.8))
+    ax.contourf(X, Y, Z, levels=12, cmap="Greys", alpha=0.5)
+    ax.contour(X, Y, Z, levels=12, colors="grey", linewidths=0.3)
+    f = f_normal[in_contact]
+    low, high = np.percentile(f, [1, 99]) if f.size else (0.0, 1.0)
+    path = ax.scatter(p_WT[0, in_contact], p_WT[1, in_contact], c=f, s=2,
+                      cmap="viridis", vmin=low, vmax=high)  # fmt: skip
+    fig.colorbar(path, ax=ax, label="normal force [N] (1st-99th percentile)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("world x [m]")
+    ax.set_ylabel("world y [m]")
+    ax.set_title(f"{title}: the polished path (in contact), by contact force")
+    return _save(fig, out / "canopy_path.png")
+
+
+def plot_det_J(out: Path, t, det, title) -> Path:
+    """det J of the arm alone on the base (Fig. 8.8's middle plot)."""
+    fig, ax = plt.subplots(figsize=(8, 3))
+    keep = np.isfinite(det)
+    ax.plot(t[keep], det[keep], lw=1.0)
+    ax.axhline(0.0, color="r", lw=0.8, ls=":")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("det J (arm alone)")
+    ax.set_title(f"{title}: determinant of the arm's 6 × 6 Jacobian")
+    ax.grid(True, alpha=0.3)
+    return _save(fig, out / "det_J_arm.png")

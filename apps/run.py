@@ -59,6 +59,7 @@ def run(
     record: bool = True,
     progress: bool = True,
     plots_on: bool = True,
+    realtime: bool = False,
 ) -> RunResult:
     """Builds, simulates and reports one (validated) scenario."""
     if record and meshcat is None:
@@ -71,7 +72,7 @@ def run(
     diagram = build_run(scenario, meshcat=meshcat if record else None)
     bar = Progress(scenario.duration) if progress else None
     outcome = simulate(diagram, scenario.duration, bar.update if bar else None,
-                       seed=scenario.seed)  # fmt: skip
+                       seed=scenario.seed, realtime=realtime)  # fmt: skip
     if bar is not None:
         bar.close()
     logs = collect_logs(diagram, outcome.simulator)
@@ -125,6 +126,13 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
         arm = [i for i, j in enumerate(joints) if j not in scenario.base.joints]
         joints, limits = [joints[i] for i in arm], limits[arm]
     plots.plot_torques(out_dir, logs["tau_t"], logs["tau"], limits, joints, name)
+    canopy = diagram.station.canopy
+    if canopy is not None and "f_true_T" in series:
+        f_normal = series["f_true_T"][2]
+        touching = f_normal > scenario.metrics.contact_threshold
+        plots.plot_canopy(out_dir, canopy, series["p_WT"], f_normal, touching, name)
+    if "det_J_arm" in series:
+        plots.plot_det_J(out_dir, t, series["det_J_arm"], name)
     if "base_q" in series:
         plots.plot_base(out_dir, t, series["base_q"], series["base_v"],
                         series["base_command"], name)  # fmt: skip
@@ -173,6 +181,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="with --meshcat: keep Meshcat open after the run (its animation "
         "controls replay the run) until Ctrl-C",
     )
+    parser.add_argument(
+        "--realtime",
+        action="store_true",
+        help="run no faster than real time (for watching live; a run slower "
+        "than real time is not sped up)",
+    )
     parser.add_argument("--duration", type=float, help="override the duration [s]")
     parser.add_argument("--seed", type=int, help="override the noise seed")
     parser.add_argument(
@@ -208,7 +222,10 @@ def main(args: argparse.Namespace) -> int:
     if args.meshcat:
         meshcat = Meshcat()
         print(f"meshcat  {meshcat.web_url()}")
-    result = run(scenario, name, out_dir, meshcat=meshcat, record=not args.no_replay)
+    result = run(
+        scenario, name, out_dir, meshcat=meshcat, record=not args.no_replay,
+        realtime=args.realtime,
+    )  # fmt: skip
     print(f"scenario {name}: {scenario.description}")
     print(format_metrics(result.metrics))
     replay = "" if args.no_replay else ", replay.html"

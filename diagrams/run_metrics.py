@@ -147,6 +147,7 @@ def compute_metrics(
         "f_meas_T": f_meas_T,
         "F_desired_T": aligned["F_desired"],
         "v": x[nq:],
+        "p_WT": p_WT,
     }
     force_axes = [i for i in range(6) if sigma[i] == 0]
     if force_axes:
@@ -177,6 +178,13 @@ def compute_metrics(
             metrics["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
                 R_WT, normals, in_contact
             )
+            if station.canopy is not None and in_contact.any():
+                # after first contact has settled (the pad turns to the surface)
+                first = t[np.argmax(in_contact)]
+                settled = in_contact & (t >= first + m.settle_time)
+                metrics["tool_normal_angle_settled_max_deg"] = (
+                    mx.tool_normal_angle_max_deg(R_WT, normals, settled)
+                )
     if "handler" in logs and scenario.singularity_handler is not None:
         singularities = scenario.singularity_handler.singularities
         handler = logs["handler"][:, 1:]  # a state-derived output: as the plant's

@@ -135,13 +135,18 @@ def simulate(
     duration: float,
     progress: Callable[[float], None] | None = None,
     seed: int = 0,
+    realtime: bool = False,
 ) -> Outcome:
     """Runs ``run``'s diagram to ``duration``.
 
     ``seed`` seeds every random source of the diagram (the sensor noise);
     ``progress`` is called with the simulated time from the simulator's
-    monitor (after every step: it should rate-limit itself)."""
+    monitor (after every step: it should rate-limit itself); ``realtime``
+    holds the simulation to real time at most (Drake's target real-time
+    rate 1)."""
     simulator = Simulator(run.diagram)
+    if realtime:
+        simulator.set_target_realtime_rate(1.0)
     context = simulator.get_mutable_context()
     run.diagram.SetRandomContext(context, RandomGenerator(seed))
     run.station.set_initial_state(context)

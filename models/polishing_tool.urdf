@@ -14,7 +14,8 @@
   Assumed values (no source gives them): sensor disc 0.09 m x 0.035 m, spindle
   0.06 m x 0.09 m, pad an ellipsoid of semi-axes 0.045, 0.045, 0.015 m; total
   mass 0.9 kg. The pad is compliant-hydroelastic (foam-like modulus 5e5 Pa);
-  everything else is visual only.
+  under point contact its stiffness is 5000 N/m (a foam pad that gives 2 mm
+  at 10 N; assumed). Everything else is visual only.
 -->
 <robot name="polishing_tool" xmlns:drake="http://drake.mit.edu">
   <material name="sensor_black"><color rgba="0.12 0.12 0.14 1"/></material>
@@ -49,6 +50,7 @@
       <drake:proximity_properties>
         <drake:compliant_hydroelastic/>
         <drake:hydroelastic_modulus value="5.0e5"/>
+        <drake:point_contact_stiffness value="5000.0"/>
         <drake:mesh_resolution_hint value="0.015"/>
         <drake:hunt_crossley_dissipation value="5.0"/>
         <drake:relaxation_time value="0.1"/>

@@ -144,6 +144,7 @@ class OperationalSpaceControllerConfig:
     posture_weights: list[float] = field(default_factory=list)
     # Velocity dual (Table 8.1): δx = Ω (V_d - velocity_gain e).
     velocity_gain: float = 10.0  # [1/s]
+
     # Clip τ to the actuators' effort limits.
     apply_effort_limits: bool = True
     # Rank threshold for Λ (see task_space.operational_space_inertia).
@@ -256,6 +257,7 @@ class OperationalSpaceController(LeafSystem):
         self._force_kp = per_axis(config.force_kp, config.moment_kp)
         self._force_ki = per_axis(config.force_ki, config.moment_ki)
         self._force_kv = per_axis(config.force_kv, config.moment_kv)
+
         self._integral_limit = (
             config.force_integral_limit * translational
             + config.moment_integral_limit * (1.0 - translational)
@@ -307,6 +309,7 @@ class OperationalSpaceController(LeafSystem):
         self._dq_index = self.DeclareDiscreteState(nv)
         self._diag_index = self.DeclareDiscreteState(len(DIAGNOSTICS_NAMES))
         self._integral_index = self.DeclareDiscreteState(6)
+
         self._q_initial_index = self.DeclareDiscreteState(nq + 1)  # [q0, set?]
         self.DeclareStateOutputPort("generalized_force", self._tau_index)
         self.DeclareStateOutputPort("velocity_command", self._dq_index)
@@ -399,6 +402,7 @@ class OperationalSpaceController(LeafSystem):
         # f*_force = kp e_f + ki ∫e_f - kv V on the force axes (gains masked).
         f_star_force_T = self._force_kp * e_f_T + self._force_ki * I_f
         f_star_force_T -= self._force_kv * (R6.T @ V_WT)
+
         f_star = Omega @ f_star_motion + R6 @ f_star_force_T
         if cfg.force_feedforward == "measured":
             f_ff = R6 @ (force_axes * f_contact_T)

@@ -1,0 +1,71 @@
+"""The canopy's geometry against the analytic ellipsoid, and its placement
+in the station."""
+
+import numpy as np
+import pytest
+
+from opspace.analysis.canopy import Canopy
+
+CANOPY = Canopy(np.array([1.0, 0.7, 0.6]), np.array([1.2, 0.45, 0.35]))
+
+
+def test_the_surface_is_the_ellipsoid():
+    rng = np.random.default_rng(2)
+    for _ in range(50):
+        u, v = rng.uniform(-0.9, 0.9, 2) * np.sqrt(0.5)
+        x, y = 1.0 + 1.2 * u, 0.7 + 0.45 * v
+        z = CANOPY.height(x, y)
+        assert ((x - 1.0) / 1.2) ** 2 + ((y - 0.7) / 0.45) ** 2 + (
+            (z - 0.6) / 0.35
+        ) ** 2 == pytest.approx(1.0)
+    assert np.isnan(CANOPY.height(1.0, 0.7 + 0.46))
+
+
+def test_the_normal_is_perpendicular_to_the_surface_and_outward():
+    """n is orthogonal to the surface's tangents (finite differences of the
+    height) and points up and away from the centre."""
+    rng = np.random.default_rng(3)
+    h = 1e-6
+    for _ in range(50):
+        x, y = 1.0 + rng.uniform(-0.8, 0.8), 0.7 + rng.uniform(-0.3, 0.3)
+        z = CANOPY.height(x, y)
+        if not np.isfinite(z):
+            continue
+        n = CANOPY.normal([x, y, z])
+        tx = np.array([2 * h, 0, CANOPY.height(x + h, y) - CANOPY.height(x - h, y)])
+        ty = np.array([0, 2 * h, CANOPY.height(x, y + h) - CANOPY.height(x, y - h)])
+        assert abs(n @ tx / np.linalg.norm(tx)) < 1e-6
+        assert abs(n @ ty / np.linalg.norm(ty)) < 1e-6
+        assert n[2] > 0 and np.linalg.norm(n) == pytest.approx(1.0)
+    np.testing.assert_allclose(CANOPY.normal([1.0, 0.7, 0.95]), [0, 0, 1], atol=1e-12)
+
+
+def test_coverage_of_a_dense_raster_is_all_and_of_a_line_is_its_strip():
+    X, Y, dA = CANOPY.area_grid(0.02)
+    # the upper half of the ellipsoid's area (Knud Thomsen's formula, ±1 %),
+    # less the steep rim the grid leaves out
+    a, b, c = 1.2, 0.45, 0.35
+    p = 1.6075
+    full = 4 * np.pi * (((a * b) ** p + (a * c) ** p + (b * c) ** p) / 3) ** (1 / p)
+    assert 0.75 * full / 2 < dA.sum() < 1.01 * full / 2
+    points = np.vstack([X, Y, np.zeros_like(X)])
+    assert CANOPY.coverage(points, pad_radius=0.02, spacing=0.02) == pytest.approx(1.0)
+    line = np.vstack([np.linspace(0.2, 1.8, 400), np.full(400, 0.7), np.zeros(400)])
+    strip = CANOPY.coverage(line, pad_radius=0.045, spacing=0.01)
+    # a 9 cm strip 1.6 m long over the crest: about 0.144 m² of ~1.9 m²
+    assert 0.05 < strip < 0.12
+
+
+def test_the_station_puts_the_canopy_under_the_tool():
+    from opspace.diagrams.scenario import load_scenario
+    from opspace.diagrams.station import make_station
+
+    scenario = load_scenario("canopy_polishing")
+    station = make_station(scenario)
+    canopy = station.canopy
+    p = station.X_WT0.translation()
+    gap = scenario.environment.canopy.gap_below_tool
+    assert p[2] - canopy.height(p[0], p[1]) == pytest.approx(gap, abs=1e-9)
+    inspector = station.scene_graph.model_inspector()
+    names = [inspector.GetName(g) for g in inspector.GetAllGeometryIds()]
+    assert "canopy" in names
