@@ -36,23 +36,31 @@ from opspace.analysis import task_space as ts
 from opspace.diagrams.robots import add_robot
 from opspace.diagrams.runner import build_run, simulate
 from opspace.diagrams.scenario import Scenario
-from opspace.diagrams.station import add_surfaces, initial_tool_pose
+from opspace.diagrams.station import add_canopy, add_surfaces, initial_tool_pose
 from opspace.systems import (
+    base_velocity_interface,
+    base_velocity_servo,
     force_reference,
     force_torque_sensor,
     frame_pose,
     operational_space_controller,
     pose_to_vector,
+    posture_reference,
+    singularity_handler,
     task_trajectory,
     true_contact_wrench,
 )
 
 _SYSTEM_MODULES = (
+    base_velocity_interface,
+    base_velocity_servo,
     force_reference,
     force_torque_sensor,
     frame_pose,
     operational_space_controller,
     pose_to_vector,
+    posture_reference,
+    singularity_handler,
     task_trajectory,
     true_contact_wrench,
 )
@@ -120,6 +128,7 @@ def _plant_only_ms(scenario: Scenario, duration: float, press: bool) -> float:
     add_robot(plant, scenario.robot)
     q0, X_WT0 = initial_tool_pose(scenario)
     add_surfaces(scenario, plant, X_WT0.translation())
+    add_canopy(scenario, plant, X_WT0.translation())
     plant.Finalize()
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q0)
@@ -144,7 +153,8 @@ def _plant_only_ms(scenario: Scenario, duration: float, press: bool) -> float:
     in_contact = (
         contacts.num_hydroelastic_contacts() + contacts.num_point_pair_contacts()
     )
-    if press and scenario.environment.surfaces and not in_contact:
+    touchable = scenario.environment.surfaces or scenario.environment.canopy
+    if press and touchable and not in_contact:
         raise RuntimeError("cost map: the pressed plant is not in contact")
     return 1e3 * wall / (1e3 * duration)
 
@@ -171,7 +181,7 @@ def cost_map(scenario: Scenario, duration: float) -> dict:
         "rest_us_per_ms": total - python,
         "plant_alone_free_us_per_ms": 1e3 * _plant_only_ms(scenario, duration, False),
     }
-    if scenario.environment.surfaces:
+    if scenario.environment.surfaces or scenario.environment.canopy:
         report["plant_alone_in_contact_us_per_ms"] = 1e3 * _plant_only_ms(
             scenario, duration, True
         )

@@ -259,6 +259,15 @@ def add_canopy(scenario: Scenario, plant, p_WT0: np.ndarray) -> Canopy | None:
     plant.RegisterVisualGeometry(
         plant.world_body(), X_WC, shape, c.name, np.array([0.75, 0.85, 0.95, 0.55])
     )
+    # The jig under it, to the floor: for the picture only (no collision).
+    floor = get_robot(scenario.robot).floor_z
+    if center[2] - floor > 0.05:
+        jig = Box(1.2 * a, 1.2 * b, center[2] - floor)
+        X_WJ = RigidTransform([center[0], center[1], (center[2] + floor) / 2])
+        grey = np.array([0.35, 0.36, 0.4, 1.0])
+        plant.RegisterVisualGeometry(
+            plant.world_body(), X_WJ, jig, f"{c.name}_jig", grey
+        )
     return Canopy(center, np.array([a, b, h]))
 
 

@@ -7,21 +7,24 @@
 # x and y, so that the pad turns to the surface by itself.
 #
 # The tool starts over the canopy's near side (21° slope across, 15° along),
-# 3 mm above it, tilted 21° across (18° off the normal: the moment control
-# turns it to the surface in the first second), and sweeps: 4 cm/s along the
-# canopy (world x) with a ±12 cm, 0.1 Hz sinusoid across it (world y), where
+# 25 mm above it (so that the tilted pad's rim clears the surface: started
+# 3 mm above, the rim dips in and the start is an 86 N impact), tilted 21°
+# across, 24° off the normal; the moment control turns it to the surface in
+# the first 3 s. Then it sweeps for 50 s: 4 cm/s along the canopy (world x,
+# 2 m of its 2.4 m) with a ±12 cm, 0.1 Hz sinusoid across it (world y), where
 # the slope runs from 8° to 35°. The wrist starts bent 45° and stays bent
-# (q5 from about 20° to 60°): started less bent (25°) the sweep takes the wrist
-# straight after 6 s and, started nearly straight (3°, to cross the arm's
-# straight-wrist configuration as in Fig. 8.8), at once; both times joints 4
-# and 6 spin up and the run loses contact and saturates (docs/canopy.md).
+# (q5 from about 20° to 60°): started less bent (25°) the sweep takes the
+# wrist straight after 6 s and, started nearly straight (3°, to cross the
+# arm's straight-wrist configuration as in Fig. 8.8), at once; both times
+# joints 4 and 6 spin up and the run loses contact and saturates
+# (docs/canopy.md).
 #
 # The base is velocity controlled (200 Hz, 4 ms link); a null-space posture
 # holds the arm near its start configuration (eq. 8.5's joint 4 among them),
 # so the base follows the tool along the canopy.
 description: "PUMA on the XR4000 polishing an unknown canopy at 10 N (the main job, Figs. 8.7-8.8)"
 robot: puma560_xr4000
-duration: 42.0
+duration: 52.0
 initial: {q: [0, 0, 90, 0, -25, 139, 0, 45, 0]}
 controller:
   motion_axes: [1, 1, 0, 0, 0, 1]
@@ -32,17 +35,24 @@ controller:
   moment_kp: 100.0
   moment_ki: 1000.0
   moment_kv: 50.0
+  # The measured wrench fed forward on every axis (2.13 as printed), not
+  # only the force axes: it takes the pad's friction off the motion axes
+  # (docs/canopy.md: tangential error 0.83 mm against 1.24 mm).
+  force_feedforward: measured_all_axes
   posture_kp: 10.0
   posture_kd: 5.0
   posture_weights: [0, 0, 0, 1, 1, 1, 1, 1, 1]
 controller_model:
   diagonal_inertia_joints: [base_x, base_y, base_theta]
-trajectory: !SineSweep {start_time: 1.0, velocity: [0.04, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 40.0}
-force: !Steps {steps: [{time: 0.0, wrench: [0, 0, 10, 0, 0, 0]}]}
+trajectory: !SineSweep {start_time: 1.0, velocity: [0.04, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 50.0}
+# A soft landing: 2 N while the pad approaches (at about 3 cm/s: the force
+# law's kp F_d / kv), then a ramp to 10 N over 1 s (landing on 10 N, at
+# 15 cm/s, hits the canopy hard enough to saturate the shoulder).
+force: !Steps {steps: [{time: 0.0, wrench: [0, 0, 2, 0, 0, 0]}, {time: 1.0, wrench: [0, 0, 10, 0, 0, 0]}], ramp_time: 1.0}
 environment:
-  canopy: {semi_axes: [1.2, 0.45, 0.35], tool_over: [-0.8, -0.2], gap_below_tool: 0.003}
+  canopy: {semi_axes: [1.2, 0.45, 0.35], tool_over: [-0.9, -0.2], gap_below_tool: 0.025}
 sensor:
   noise_std: [0.1, 0.1, 0.1, 0.005, 0.005, 0.005]
 base: {}
-# The pad turns to the surface in the first 2 s (it starts 18° off).
-metrics: {force_band: 1.0, settle_time: 2.0}
+# The pad turns to the surface in the first 3 s (it starts 24° off the normal).
+metrics: {force_band: 1.0, settle_time: 3.0}

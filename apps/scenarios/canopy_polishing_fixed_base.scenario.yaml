@@ -16,10 +16,14 @@ controller:
   moment_kp: 100.0
   moment_ki: 1000.0
   moment_kv: 50.0
+  force_feedforward: measured_all_axes
 trajectory: !SineSweep {start_time: 1.0, velocity: [0.02, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 10.0}
-force: !Steps {steps: [{time: 0.0, wrench: [0, 0, 10, 0, 0, 0]}]}
+# A soft landing: 2 N while the pad approaches (at about 3 cm/s: the force
+# law's kp F_d / kv), then a ramp to 10 N over 1 s (landing on 10 N, at
+# 15 cm/s, hits the canopy hard enough to saturate the shoulder).
+force: !Steps {steps: [{time: 0.0, wrench: [0, 0, 2, 0, 0, 0]}, {time: 1.0, wrench: [0, 0, 10, 0, 0, 0]}], ramp_time: 1.0}
 environment:
-  canopy: {semi_axes: [1.2, 0.45, 0.35], tool_over: [-0.1, -0.2], gap_below_tool: 0.003}
+  canopy: {semi_axes: [1.2, 0.45, 0.35], tool_over: [-0.1, -0.2], gap_below_tool: 0.025}
 sensor:
   noise_std: [0.1, 0.1, 0.1, 0.005, 0.005, 0.005]
 metrics: {force_band: 1.0, settle_time: 2.0}

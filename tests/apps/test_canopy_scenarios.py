@@ -1,0 +1,35 @@
+"""The canopy scenarios (§8.5.3) as a user runs them: short runs that must
+make contact, hold 10 N and keep the pad on the surface."""
+
+import pytest
+
+from opspace.apps.run import run
+from opspace.diagrams.scenario import apply_overrides, load_scenario
+
+SECOND_SHAPE = (
+    "environment: {canopy: {semi_axes: [1.2, 0.55, 0.45], tool_over: [-0.9, -0.25]}}"
+)
+
+
+@pytest.mark.parametrize(
+    "name, overrides",
+    [
+        ("canopy_polishing", ""),
+        ("canopy_polishing_fixed_base", ""),
+        # a second canopy shape, the controller unchanged
+        ("canopy_polishing", SECOND_SHAPE),
+    ],
+)  # fmt: skip
+def test_short_polishing_holds_the_force_in_its_band(name, overrides):
+    scenario = apply_overrides(load_scenario(name), "duration: 4.0", "test")
+    if overrides:
+        scenario = apply_overrides(scenario, overrides, "test")
+    metrics = run(scenario, name, None, record=False, progress=False,
+                  plots_on=False).metrics  # fmt: skip
+    assert metrics["stopped"] is None
+    assert metrics["first_contact_s"] < 0.2
+    assert metrics["contact_lost"] is False
+    assert metrics["normal_force_in_band_fraction"] >= 0.95
+    assert metrics["tool_normal_angle_settled_max_deg"] < 5.0
+    assert metrics["tangential_error_max_m"] < 0.01
+    assert 0.0 < metrics["canopy_coverage_fraction"] < 0.2
