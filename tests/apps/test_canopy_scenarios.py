@@ -21,13 +21,13 @@ SECOND_SHAPE = (
     ],
 )  # fmt: skip
 def test_short_polishing_holds_the_force_in_its_band(name, overrides):
-    scenario = apply_overrides(load_scenario(name), "duration: 4.0", "test")
+    scenario = apply_overrides(load_scenario(name), "duration: 5.0", "test")
     if overrides:
         scenario = apply_overrides(scenario, overrides, "test")
     metrics = run(scenario, name, None, record=False, progress=False,
                   plots_on=False).metrics  # fmt: skip
     assert metrics["stopped"] is None
-    assert metrics["first_contact_s"] < 0.2
+    assert metrics["first_contact_s"] < 1.0  # the soft landing at 2 N
     assert metrics["contact_lost"] is False
     assert metrics["normal_force_in_band_fraction"] >= 0.95
     assert metrics["tool_normal_angle_settled_max_deg"] < 5.0
