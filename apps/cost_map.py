@@ -23,6 +23,7 @@ without contact (``opspace bench`` prints it).
 from __future__ import annotations
 
 import functools
+import importlib
 import inspect
 import time
 
@@ -37,33 +38,17 @@ from opspace.diagrams.robots import add_robot
 from opspace.diagrams.runner import build_run, simulate
 from opspace.diagrams.scenario import Scenario
 from opspace.diagrams.station import add_canopy, add_surfaces, initial_tool_pose
-from opspace.systems import (
-    base_velocity_interface,
-    base_velocity_servo,
-    force_reference,
-    force_torque_sensor,
-    frame_pose,
-    operational_space_controller,
-    pose_to_vector,
-    posture_reference,
-    singularity_handler,
-    task_trajectory,
-    true_contact_wrench,
-)
 
-_SYSTEM_MODULES = (
-    base_velocity_interface,
-    base_velocity_servo,
-    force_reference,
-    force_torque_sensor,
-    frame_pose,
-    operational_space_controller,
-    pose_to_vector,
-    posture_reference,
-    singularity_handler,
-    task_trajectory,
-    true_contact_wrench,
-)
+#: The project's LeafSystem modules whose callbacks the map times.
+_SYSTEM_MODULES = tuple(
+    importlib.import_module(f"opspace.systems.{name}")
+    for name in (
+        "base_velocity_interface", "base_velocity_servo", "force_reference",
+        "force_torque_sensor", "frame_pose", "operational_space_controller",
+        "pose_to_vector", "posture_reference", "singularity_handler",
+        "task_trajectory", "true_contact_wrench",
+    )
+)  # fmt: skip
 _CALLBACK_PREFIXES = ("_update", "_initialize", "_calc")
 
 

@@ -36,6 +36,16 @@ class ReferenceStart:
     plant: object
     operational_frame: str
 
+    def configuration(self, values, field_name: str) -> np.ndarray:
+        """A configuration given in degrees / metres, one value a joint,
+        as the plant's q; a wrong count names ``field_name``."""
+        from opspace.analysis.task_space import pose_to_q
+
+        n = self.plant.num_positions()
+        if len(values) != n:
+            raise ScenarioError(f"{field_name} needs {n} values, got {len(values)}")
+        return pose_to_q(self.plant, values)
+
 
 @dataclass
 class Hold:
@@ -146,14 +156,7 @@ class JointPath:
 
     def make(self, start: ReferenceStart) -> tr.JointSpacePath:
         """The reference, from the robot's initial state."""
-        from opspace.analysis.task_space import pose_to_q
-
-        n = start.plant.num_positions()
-        if len(self.q_end) != n:
-            raise ScenarioError(
-                f"trajectory.q_end needs {n} values, got {len(self.q_end)}"
-            )
-        q_end = pose_to_q(start.plant, self.q_end)
+        q_end = start.configuration(self.q_end, "trajectory.q_end")
         return tr.JointSpacePath(
             start.plant, start.operational_frame, start.q0, q_end,
             self.duration, self.start_time,
@@ -181,15 +184,9 @@ class QuinticToPose:
 
     def make(self, start: ReferenceStart) -> tr.QuinticPointToPoint:
         """The reference, from the robot's initial state."""
-        from opspace.analysis.task_space import pose_to_q
-
-        n = start.plant.num_positions()
-        if len(self.q_goal) != n:
-            raise ScenarioError(
-                f"trajectory.q_goal needs {n} values, got {len(self.q_goal)}"
-            )
+        q_goal = start.configuration(self.q_goal, "trajectory.q_goal")
         context = start.plant.CreateDefaultContext()
-        start.plant.SetPositions(context, pose_to_q(start.plant, self.q_goal))
+        start.plant.SetPositions(context, q_goal)
         frame = start.plant.GetFrameByName(start.operational_frame)
         X_goal = frame.CalcPoseInWorld(context)
         return tr.QuinticPointToPoint(
