@@ -17,7 +17,9 @@ without contact (``opspace bench`` prints it).
   all) stepped under a constant actuation, once free (gravity compensation
   of the initial pose) and once pressing the pad on the scenario's surface
   (gravity compensation plus Jᵀ of 20 N down), so that the contact solver's
-  share is visible.
+  share is visible; the share of that run spent in contact is reported
+  with it (on the canopy the open-loop press does not hold contact all the
+  time).
 """
 
 from __future__ import annotations
@@ -105,6 +107,9 @@ class _Timers:
         return timed
 
 
+_PRESS_CONTACT: dict = {}  # the share of the pressed run spent in contact
+
+
 def _plant_only_ms(scenario: Scenario, duration: float, press: bool) -> float:
     """Wall milliseconds per simulated millisecond of the scenario's plant
     and scene alone under a constant actuation (see the module docstring)."""
@@ -129,18 +134,19 @@ def _plant_only_ms(scenario: Scenario, duration: float, press: bool) -> float:
     root = simulator.get_mutable_context()
     plant.SetPositions(plant.GetMyMutableContextFromRoot(root), q0)
     simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    wall = time.perf_counter() - start
-    contacts = plant.get_contact_results_output_port().Eval(
-        plant.GetMyContextFromRoot(root)
-    )
-    in_contact = (
-        contacts.num_hydroelastic_contacts() + contacts.num_point_pair_contacts()
-    )
-    touchable = scenario.environment.surfaces or scenario.environment.canopy
-    if press and touchable and not in_contact:
-        raise RuntimeError("cost map: the pressed plant is not in contact")
+    plant_context = plant.GetMyContextFromRoot(root)
+    wall, touching = 0.0, 0
+    chunks = 20
+    for k in range(1, chunks + 1):
+        start = time.perf_counter()
+        simulator.AdvanceTo(duration * k / chunks)
+        wall += time.perf_counter() - start
+        contacts = plant.get_contact_results_output_port().Eval(plant_context)
+        touching += bool(
+            contacts.num_hydroelastic_contacts() + contacts.num_point_pair_contacts()
+        )
+    if press:
+        _PRESS_CONTACT[scenario.robot] = touching / chunks
     return 1e3 * wall / (1e3 * duration)
 
 
@@ -170,6 +176,7 @@ def cost_map(scenario: Scenario, duration: float) -> dict:
         report["plant_alone_in_contact_us_per_ms"] = 1e3 * _plant_only_ms(
             scenario, duration, True
         )
+        report["plant_alone_contact_share"] = _PRESS_CONTACT[scenario.robot]
     return report
 
 
@@ -196,7 +203,9 @@ def format_cost_map(name: str, report: dict) -> list[str]:
     )
     if "plant_alone_in_contact_us_per_ms" in report:
         lines.append(
-            "    plant alone, in contact      "
-            f"{report['plant_alone_in_contact_us_per_ms']:8.1f} µs/ms"
+            "    plant alone, pressed         "
+            f"{report['plant_alone_in_contact_us_per_ms']:8.1f} µs/ms "
+            f"(in contact {100 * report['plant_alone_contact_share']:.0f} % "
+            "of the time)"
         )
     return lines
