@@ -16,7 +16,9 @@ and the command exits with status 1.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -82,21 +84,59 @@ def run(
     )  # fmt: skip
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "metrics.json").write_text(
-            json.dumps(_strict_json(metrics), indent=2, allow_nan=False) + "\n"
-        )
-        np.savez_compressed(
-            out_dir / "log.npz",
-            **logs,
-            **{f"derived_{k}": v for k, v in series.items()},
-        )
+        # Each file is written under a temporary name and renamed: a second
+        # Ctrl-C while writing leaves no half-written file.
+        with _atomic(out_dir / "log.npz") as f:
+            np.savez_compressed(
+                f, **logs, **{f"derived_{k}": v for k, v in series.items()}
+            )
         if plots_on:
             write_plots(scenario, diagram, name, out_dir, logs, series)
         if record and meshcat is not None:
-            (out_dir / "replay.html").write_text(meshcat.StaticHtml())
+            with _atomic(out_dir / "replay.html") as f:
+                f.write(meshcat.StaticHtml().encode())
+        with _atomic(out_dir / "metrics.json") as f:  # last: the run is complete
+            text = json.dumps(_strict_json(metrics), indent=2, allow_nan=False)
+            f.write((text + "\n").encode())
     return RunResult(
         metrics=metrics, out_dir=out_dir, run=diagram, logs=logs, series=series
     )
+
+
+@contextlib.contextmanager
+def _atomic(path: Path):
+    """A binary file handle to a temporary sibling of ``path``, renamed onto
+    ``path`` when the block ends without error (removed if it fails)."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        with open(tmp, "wb") as f:
+            yield f
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def output_folder(path: Path) -> tuple[Path, str | None]:
+    """Where a run asked to write into ``path`` goes: ``path`` itself, or,
+    when it already holds a run (its metrics.json), the first free
+    ``path-2``, ``path-3``, ...; and a line saying so. Raises ValueError,
+    before anything runs, if the folder cannot be written."""
+    chosen = path
+    k = 2
+    while (chosen / "metrics.json").exists():
+        chosen = path.with_name(f"{path.name}-{k}")
+        k += 1
+    existing = chosen
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise ValueError(f"--out {path}: cannot write there ({existing} is not a "
+                         "writable folder)")  # fmt: skip
+    note = None
+    if chosen != path:
+        note = f"{path} holds a run already: this one goes to {chosen}"
+    return chosen, note
 
 
 def _strict_json(value):
@@ -201,6 +241,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    if args.scenario_text is not None and not args.scenario_text.strip():
+        raise ValueError("--scenario_text is empty (give YAML fields or leave it out)")
     scenario = load_scenario(args.scenario, args.scenario_text)
     overrides = []
     if args.duration is not None:
@@ -215,7 +257,9 @@ def main(args: argparse.Namespace) -> int:
     if args.wait and not args.meshcat:
         raise ValueError("--wait keeps the live Meshcat open: it needs --meshcat")
     name = _name(args.scenario)
-    out_dir = Path(args.out) if args.out else Path("runs") / name
+    out_dir, note = output_folder(Path(args.out) if args.out else Path("runs") / name)
+    if note:
+        print(f"note     {note}")
     # Everything that can be wrong with the scenario fails in build_run,
     # before run() creates the output folder.
     meshcat = None
@@ -236,6 +280,14 @@ def main(args: argparse.Namespace) -> int:
             f"what ran is written to {out_dir}/",
             file=sys.stderr,
         )
+    interrupted = result.metrics["partial"] and result.metrics["stopped"] is None
+    if interrupted:
+        print(
+            f"opspace run: interrupted at t = {result.metrics['simulated_time_s']:.3f}"
+            f" s; what ran is written to {out_dir}/ (partial)",
+            file=sys.stderr,
+        )
+        return 130
     if args.wait:
         _wait_for_ctrl_c(meshcat)
     return 1 if result.metrics["stopped"] is not None else 0

@@ -183,9 +183,12 @@ def simulate(
 def collect_logs(run: RunDiagram, simulator: Simulator) -> dict:
     """Every logger's data and sample times (``NAME`` and ``NAME_t``)."""
     context = simulator.get_context()
+    found = {name: sink.FindLog(context) for name, sink in run.loggers.items()}
+    # An interrupted run can stop between two loggers' publishes: keep the
+    # samples every logger has.
+    n = min(log.num_samples() for log in found.values())
     logs = {}
-    for name, sink in run.loggers.items():
-        log = sink.FindLog(context)
-        logs[name] = log.data().copy()
-        logs[f"{name}_t"] = log.sample_times().copy()
+    for name, log in found.items():
+        logs[name] = log.data()[:, :n].copy()
+        logs[f"{name}_t"] = log.sample_times()[:n].copy()
     return logs

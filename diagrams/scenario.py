@@ -233,7 +233,7 @@ def _load_text(text: str, defaults: Scenario, source: str) -> Scenario:
         first = str(error).splitlines()[0]
         raise ScenarioError(f"{source}: not valid YAML ({first})") from None
     if node is None:
-        return defaults
+        raise ScenarioError(f"{source}: empty (a scenario is a mapping of fields)")
     if not isinstance(node, yaml.MappingNode):
         raise ScenarioError(f"{source}: a scenario is a mapping of fields")
     _check_node(Scenario, defaults, node, "", source)

@@ -172,3 +172,77 @@ def test_print_scenario_round_trips_as_a_scenario_file(tmp_path, capsys):
     assert loaded.controller.force_kp == 0.2 and loaded.seed == 4
     # (MultibodyPlantConfig compares by identity: compare the dumps.)
     assert yaml_dump_typed(loaded) == yaml_dump_typed(expected) == text
+
+
+def _opspace(*args, timeout=300):
+    return subprocess.run(
+        [sys.executable, "-m", "opspace.apps", *args],
+        capture_output=True, text=True, timeout=timeout,
+    )  # fmt: skip
+
+
+def test_an_empty_scenario_file_or_text_is_an_error(tmp_path):
+    empty = tmp_path / "empty.scenario.yaml"
+    empty.write_text("# nothing but a comment\n")
+    out = tmp_path / "never"
+    for extra in ([str(empty)], ["free_motion", "--scenario_text", "  "]):
+        result = _opspace("run", *extra, "--out", str(out))
+        assert result.returncode == 2, result.stderr
+        errors = [line for line in result.stderr.splitlines() if "error" in line]
+        assert len(errors) == 1 and "empty" in errors[0], result.stderr
+        assert not out.exists()
+
+
+def test_an_unwritable_out_fails_before_the_run(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder\n")
+    result = _opspace("run", "free_motion", "--out", str(blocker / "out"))
+    assert result.returncode == 2
+    assert "cannot write there" in result.stderr
+    assert "t =" not in result.stderr  # it never started simulating
+
+
+def test_a_second_run_into_a_folder_goes_to_its_own(tmp_path, capsys):
+    out = tmp_path / "twice"
+    args = ["run", "free_motion", "--duration", "0.05", "--no-replay", "--out",
+            str(out)]  # fmt: skip
+    assert main(args) == 0
+    first = (out / "metrics.json").read_text()
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "holds a run already" in text and f"{out}-2" in text
+    assert (out / "metrics.json").read_text() == first  # untouched
+    assert (tmp_path / "twice-2" / "metrics.json").is_file()
+
+
+def test_ctrl_c_keeps_what_ran_and_exits_130(tmp_path):
+    """SIGINT in the middle of the simulation: logs of one length, metrics
+    marked partial, plots, exit status 130 with a line that says so."""
+    import signal
+    import time
+
+    out = tmp_path / "interrupted"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "opspace.apps", "run", "free_motion",
+         "--duration", "30", "--no-replay", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 120
+    # wait until the simulation runs (the progress line), then interrupt
+    while time.monotonic() < deadline:
+        line = process.stderr.readline()
+        if "t =" in line:
+            break
+    time.sleep(1.0)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stderr
+    assert "interrupted at t =" in stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["partial"] is True and metrics["stopped"] is None
+    assert 0.0 < metrics["simulated_time_s"] < 30.0
+    log = np.load(out / "log.npz")
+    lengths = {log[k].shape[-1] for k in log.files if not k.startswith("derived_")}
+    assert len(lengths) == 1  # every log trimmed to the same samples
+    assert (out / "tracking_error.png").is_file()
+    assert not list(out.glob(".*.tmp"))
