@@ -215,17 +215,8 @@ def _add_posture_reference(builder, scenario: Scenario, controller, plant, q0):
 def _add_base_interface(builder, scenario: Scenario, controller, plant):
     """With a velocity-controlled base: the arm's share of τ, and the base's
     share of δq over the link (``BaseVelocityInterface``)."""
-    base = []
-    for name in scenario.base.joints:
-        if not plant.HasJointNamed(name):
-            raise ScenarioError(
-                f"base.joints: robot '{scenario.robot}' has no joint '{name}' "
-                "(a velocity-controlled base needs a mobile robot, e.g. "
-                "puma560_xr4000)"
-            )
-        base.append(plant.GetJointByName(name).velocity_start())
+    base, arm = scenario.base.velocity_indices(plant, scenario.robot)
     nv = plant.num_velocities()
-    arm = [i for i in range(nv) if i not in base]
     interface = builder.AddNamedSystem(
         "base_interface", BaseVelocityInterface(nv, base, scenario.base.link)
     )
@@ -233,8 +224,8 @@ def _add_base_interface(builder, scenario: Scenario, controller, plant):
         controller.GetOutputPort("velocity_command"),
         interface.GetInputPort("velocity_command"),
     )
-    S_arm = np.zeros((len(arm), nv))
-    S_arm[np.arange(len(arm)), arm] = 1.0
+    S_arm = np.zeros((arm.size, nv))
+    S_arm[np.arange(arm.size), arm] = 1.0
     arm_torque = builder.AddNamedSystem("arm_torque", MatrixGain(S_arm))
     builder.Connect(
         controller.GetOutputPort("generalized_force"), arm_torque.get_input_port()

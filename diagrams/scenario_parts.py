@@ -410,6 +410,20 @@ class BaseConfig:
         if len(self.joints) != 3:
             raise ScenarioError(f"{prefix}.joints needs the 3 base joints (x, y, θ)")
 
+    def velocity_indices(self, plant, robot: str) -> tuple[np.ndarray, np.ndarray]:
+        """(the base joints' entries of v, the other joints' entries) in
+        ``plant`` (the simulated one or the controller's model)."""
+        for name in self.joints:
+            if not plant.HasJointNamed(name):
+                raise ScenarioError(
+                    f"base.joints: robot '{robot}' has no joint '{name}' (a "
+                    "velocity-controlled base needs a mobile robot, e.g. "
+                    "puma560_xr4000)"
+                )
+        base = np.array([plant.GetJointByName(n).velocity_start() for n in self.joints])
+        others = np.array([i for i in range(plant.num_velocities()) if i not in base])
+        return base, others
+
 
 @dataclass
 class BaseEllipse:

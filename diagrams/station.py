@@ -164,21 +164,6 @@ def add_surfaces(scenario: Scenario, plant, p_WT0: np.ndarray) -> list[Surface]:
     return faces
 
 
-def base_joint_indices(scenario: Scenario, plant) -> tuple[np.ndarray, np.ndarray]:
-    """(velocity indices of the base joints, of the other joints)."""
-    names = scenario.base.joints
-    for name in names:
-        if not plant.HasJointNamed(name):
-            raise ScenarioError(
-                f"base.joints: robot '{scenario.robot}' has no joint '{name}' "
-                "(a velocity-controlled base needs a mobile robot, e.g. "
-                "puma560_xr4000)"
-            )
-    base = np.array([plant.GetJointByName(n).velocity_start() for n in names])
-    others = np.array([i for i in range(plant.num_velocities()) if i not in base])
-    return base, others
-
-
 def _add_actuation(builder, scenario: Scenario, plant) -> list:
     """The station's actuation inputs: ``robot.actuation`` on every joint,
     or, with a velocity-controlled base, ``arm.actuation`` on the arm's
@@ -186,7 +171,7 @@ def _add_actuation(builder, scenario: Scenario, plant) -> list:
     move the base's joints)."""
     if scenario.base is None:
         return [(plant.get_actuation_input_port(), "robot.actuation")]
-    base, arm = base_joint_indices(scenario, plant)
+    base, arm = scenario.base.velocity_indices(plant, scenario.robot)
     nv = plant.num_velocities()
     limits = np.array(
         [
