@@ -15,7 +15,7 @@ from pydrake.math import RotationMatrix
 from opspace.analysis.task_space import orientation_error
 
 
-def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes) -> dict:
+def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes, task_rows=None) -> dict:
     """Position and orientation errors on the axes under motion control.
 
     Args:
@@ -23,25 +23,35 @@ def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes) -> dict:
         R_WT: N actual tool orientations (3×3 arrays).
         X_desired: 7×N desired poses [x y z qw qx qy qz].
         motion_axes: six 0/1 flags per tool axis (1 = motion control).
+        task_rows: six 0/1 flags per world axis [vx vy vz ωx ωy ωz] that
+            the task controls (None: all); the others count as no error.
 
     Returns:
-        e_p_T (3×N, m) and e_o_T (3×N, rad, dφ of 2.46), both expressed in the
-        tool frame with the force axes zeroed, and the three figures
-        position_error_max_m, position_error_rms_m, orientation_error_max_rad.
+        e_p_W, e_o_W (3×N, m and rad, dφ of 2.46) in the world on the task's
+        rows; e_p_T, e_o_T, the same in the tool frame with the force axes
+        zeroed; and the three figures position_error_max_m,
+        position_error_rms_m, orientation_error_max_rad (of e_p_T, e_o_T).
     """
     sigma = np.asarray(motion_axes, dtype=float)
+    rows = np.ones(6) if task_rows is None else np.asarray(task_rows, dtype=float)
     N = p_WT.shape[1]
     e_p = np.zeros((3, N))
     e_o = np.zeros((3, N))
+    e_p_W = np.zeros((3, N))
+    e_o_W = np.zeros((3, N))
     for k in range(N):
         q = X_desired[3:, k]
         R_d = RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix()
         R = R_WT[k]
-        e_p[:, k] = sigma[:3] * (R.T @ (p_WT[:, k] - X_desired[:3, k]))
-        e_o[:, k] = sigma[3:] * (R.T @ orientation_error(R, R_d))
+        e_p_W[:, k] = rows[:3] * (p_WT[:, k] - X_desired[:3, k])
+        e_o_W[:, k] = rows[3:] * orientation_error(R, R_d)
+        e_p[:, k] = sigma[:3] * (R.T @ e_p_W[:, k])
+        e_o[:, k] = sigma[3:] * (R.T @ e_o_W[:, k])
     norm_p = np.linalg.norm(e_p, axis=0)
     norm_o = np.linalg.norm(e_o, axis=0)
     return {
+        "e_p_W": e_p_W,
+        "e_o_W": e_o_W,
         "e_p_T": e_p,
         "e_o_T": e_o,
         "position_error_max_m": float(norm_p.max()),

@@ -14,7 +14,7 @@ import sys
 from opspace.diagrams.robots import UnknownRobotError
 from opspace.models import ModelFileNotFoundError
 
-from . import bench, diagram, identify, run, sweep, view
+from . import bench, compare, diagram, identify, run, sweep, view
 
 
 class _ListCommand:
@@ -30,6 +30,7 @@ SUBCOMMANDS = (
     ("run", run, "run one scenario: metrics, logs, plots and a Meshcat replay"),
     ("view", view, "show a robot model and its frames in Meshcat"),
     ("diagram", diagram, "the picture of a run's diagram (Graphviz)"),
+    ("compare", compare, "two runs side by side: joint differences, errors per axis"),
     ("sweep", sweep, "a parameter sweep over a scenario, on Dask"),
     ("identify", identify, "the singularity report of chapter 4"),
     ("bench", bench, "controller cost per tick and simulation speed"),

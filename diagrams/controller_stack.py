@@ -8,8 +8,8 @@ F/T reading and writes the actuation. The stages it chains:
 1. **references**: ``TaskTrajectory`` (the scenario's ``trajectory``, placed
    at the tool's initial pose X_WT0) and ``ForceReference`` (``force``);
 2. **singularity handler** (ch. 5–6; ``task_reduction``, ``tau0``),
-   **virtual-joint augmenter** (ch. 7; ``virtual_joints``): absent until
-   their issues add them;
+   **virtual-joint augmenter** (ch. 7; ``virtual_joints`` in, the
+   controller's virtual share of τ and δq back): absent by default;
 3. **OperationalSpaceController** on its own model of the robot
    (``controller_model``: a MultibodyPlant without the scene, optionally
    with mass error), never on the simulated plant;
@@ -24,7 +24,8 @@ Exported ports (:data:`STACK_INPUTS`, :data:`STACK_OUTPUTS`):
 ================================ =============================================
 ``robot.state``                  in: [q; v] (from the station)
 ``ft_sensor.wrench_measured``    in: [f; m] at S in S (from the station)
-``robot.actuation``              out: τ for every joint
+``robot.actuation``              out: τ for every joint (torque control)
+``robot.velocity_command``       out (velocity_servo): δq for every joint
 ``controller.diagnostics``       out: see ``DIAGNOSTICS_NAMES``
 ``controller.velocity_command``  out: δq (Table 8.1)
 ``reference.X_WT_desired``       out: RigidTransform
@@ -32,6 +33,7 @@ Exported ports (:data:`STACK_INPUTS`, :data:`STACK_OUTPUTS`):
 ``reference.A_WT_desired``       out: [v̇; ω̇] in W
 ``reference.F_desired``          out: [f; m] in T, on the environment
 ``handler.diagnostics``          out (with a handler): s_i, membership, ...
+``virtual.state``                out (with virtual joints): [q_v; q̇_v]
 ``arm.actuation``                out (velocity-controlled base): the arm's τ
 ``base.velocity_command``        out (velocity-controlled base): the base's
                                  δq as the link delivers it
@@ -62,6 +64,7 @@ from opspace.systems.operational_space_controller import (
 )
 from opspace.systems.posture_reference import PostureReference
 from opspace.systems.singularity_handler import SingularityHandler
+from opspace.systems.virtual_joint_augmenter import VirtualJointAugmenter
 from opspace.systems.task_trajectory import TaskTrajectory
 
 STACK_INPUTS = ("robot.state", "ft_sensor.wrench_measured")
@@ -85,6 +88,7 @@ class ControllerStack:
     trajectory: TaskTrajectory
     force_reference: ForceReference
     handler: SingularityHandler | None = None
+    augmenter: VirtualJointAugmenter | None = None
 
 
 def controller_model(scenario: Scenario):
@@ -170,9 +174,10 @@ def _add_controller(builder, scenario: Scenario, reference, force_reference, mod
             )
         diagonal.append(plant.GetJointByName(name).velocity_start())
     try:
+        k = 0 if scenario.virtual_joints is None else len(scenario.virtual_joints.joints)
         controller = OperationalSpaceController(
             plant, scenario.controller, controller_context=context,
-            diagonal_inertia_indices=diagonal,
+            diagonal_inertia_indices=diagonal, num_virtual_joints=k,
         )  # fmt: skip
     except ValueError as error:
         raise ScenarioError(str(error)) from None
@@ -184,6 +189,27 @@ def _add_controller(builder, scenario: Scenario, reference, force_reference, mod
         controller.GetInputPort("F_desired"),
     )
     return controller
+
+
+def _add_augmenter(builder, scenario: Scenario, controller, plant):
+    """The virtual-joint augmenter (ch. 7) around the controller: columns
+    and potential in, the virtual joints' share of the command back."""
+    control = "velocity" if scenario.velocity_servo is not None else "torque"
+    try:
+        augmenter = VirtualJointAugmenter(
+            plant, scenario.virtual_joints, scenario.controller.operational_frame,
+            scenario.controller.period, control,
+        )  # fmt: skip
+    except ValueError as error:
+        raise ScenarioError(str(error)) from None
+    builder.AddNamedSystem("virtual_joint_augmenter", augmenter)
+    builder.Connect(
+        augmenter.GetOutputPort("virtual_joints"),
+        controller.GetInputPort("virtual_joints"),
+    )
+    for name in ("virtual_generalized_force", "virtual_velocity_command"):
+        builder.Connect(controller.GetOutputPort(name), augmenter.GetInputPort(name))
+    return augmenter
 
 
 def _add_posture_reference(builder, scenario: Scenario, controller, plant, q0):
@@ -256,6 +282,9 @@ def make_controller_stack(
     if handler is not None:
         for name in ("task_reduction", "tau0"):
             builder.Connect(handler.GetOutputPort(name), controller.GetInputPort(name))
+    augmenter = None
+    if scenario.virtual_joints is not None:
+        augmenter = _add_augmenter(builder, scenario, controller, model[0])
     if scenario.posture_reference is not None:
         _add_posture_reference(builder, scenario, controller, model[0], q0)
     mobile = []
@@ -265,6 +294,8 @@ def make_controller_stack(
     builder.ExportInput(controller.GetInputPort("estimated_state"), "robot.state")
     if handler is not None:
         builder.ConnectInput("robot.state", handler.GetInputPort("estimated_state"))
+    if augmenter is not None:
+        builder.ConnectInput("robot.state", augmenter.GetInputPort("estimated_state"))
     builder.ExportInput(
         controller.GetInputPort("wrench_measured"), "ft_sensor.wrench_measured"
     )
@@ -275,9 +306,15 @@ def make_controller_stack(
     ]
     if handler is not None:
         outputs.append((handler.GetOutputPort("diagnostics"), "handler.diagnostics"))
+    if augmenter is not None:
+        outputs.append((augmenter.GetOutputPort("virtual_state"), "virtual.state"))
     outputs += mobile
+    if scenario.velocity_servo is not None:
+        command = (controller.GetOutputPort("velocity_command"), "robot.velocity_command")
+    else:
+        command = (controller.GetOutputPort("generalized_force"), "robot.actuation")
     for port, name in (
-        (controller.GetOutputPort("generalized_force"), "robot.actuation"),
+        command,
         (controller.GetOutputPort("diagnostics"), "controller.diagnostics"),
         (controller.GetOutputPort("velocity_command"), "controller.velocity_command"),
         *outputs,
@@ -292,4 +329,5 @@ def make_controller_stack(
         trajectory=trajectory,
         force_reference=force_reference,
         handler=handler,
+        augmenter=augmenter,
     )

@@ -37,6 +37,24 @@ def _det_J_arm(plant, tool, q, arm_joints, every: int = 10):
     return (float(np.abs(valid).min()) if valid.size else None), dets
 
 
+def _det_J_task(plant, tool, q, task_rows, every: int = 10):
+    """det of the task's rows of the tool's J (square: as many rows as
+    joints), every ``every`` samples; (min |det|, the series), or (None,
+    NaNs) when the task is not square."""
+    from opspace.analysis import task_space as ts
+
+    rows = np.flatnonzero(task_rows)
+    dets = np.full(q.shape[1], np.nan)
+    if rows.size != plant.num_velocities():
+        return None, dets
+    context = plant.CreateDefaultContext()
+    for k in range(0, q.shape[1], every):
+        plant.SetPositions(context, q[:, k])
+        dets[k] = np.linalg.det(ts.jacobian(plant, context, tool)[rows])
+    valid = dets[np.isfinite(dets)]
+    return (float(np.abs(valid).min()) if valid.size else None), dets
+
+
 def canopy_figures(t, canopy, p_WT, in_contact, f_true_T, F_desired_T, scenario,
                    metrics) -> dict:  # fmt: skip
     """The canopy's figures: the normal force in its band after contact
@@ -114,7 +132,9 @@ def compute_metrics(
         if R_TS is None:
             R_TS = sensor_frame.CalcPose(context, tool).rotation().matrix()
     sigma = scenario.controller.motion_axes
-    pose = mx.tool_pose_errors(p_WT, R_WT, aligned["X_desired"], sigma)
+    pose = mx.tool_pose_errors(
+        p_WT, R_WT, aligned["X_desired"], sigma, scenario.controller.task_rows
+    )
     metrics = {
         "position_error_max_m": pose["position_error_max_m"],
         "position_error_rms_m": pose["position_error_rms_m"],
@@ -143,6 +163,8 @@ def compute_metrics(
         "t": t,
         "e_p_T": pose["e_p_T"],
         "e_o_T": pose["e_o_T"],
+        "e_p_W": pose["e_p_W"],
+        "e_o_W": pose["e_o_W"],
         "f_true_T": f_true_T,
         "f_meas_T": f_meas_T,
         "F_desired_T": aligned["F_desired"],
@@ -199,6 +221,15 @@ def compute_metrics(
         series["s"] = s_values
         series["inside"] = inside
         series["weight"] = handler[2 * len(singularities)]
+    if "virtual" in logs and scenario.virtual_joints is not None:
+        k = len(scenario.virtual_joints.joints)
+        q_v = logs["virtual"][:k, 1:]
+        metrics["virtual_displacement_max"] = float(np.abs(q_v).max())
+        series["q_v"] = q_v
+    if scenario.virtual_joints is not None or scenario.singularity_handler is not None:
+        metrics["det_J_min_abs"], series["det_J"] = _det_J_task(
+            plant, tool, x[:nq], scenario.controller.task_rows
+        )
     arm_joints = [j for j in _one_dof_joints(plant) if not j.startswith("base_")]
     if len(arm_joints) == 6 and plant.num_velocities() > 6:
         metrics["det_J_arm_min_abs"], series["det_J_arm"] = _det_J_arm(

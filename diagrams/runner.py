@@ -37,6 +37,7 @@ LOGGED_PORTS = (
     # base (the first of these the stack has is logged)
     ("tau", "controller_stack", "arm.actuation"),
     ("tau", "controller_stack", "robot.actuation"),
+    ("tau", "station", "robot.net_actuation"),  # velocity servo on every joint
     ("diagnostics", "controller_stack", "controller.diagnostics"),
     ("wrench_measured", "station", "ft_sensor.wrench_measured"),
     ("F_desired", "controller_stack", "reference.F_desired"),
@@ -45,6 +46,7 @@ LOGGED_PORTS = (
     # optional stages: logged when the stack has them
     ("handler", "controller_stack", "handler.diagnostics"),
     ("base_command", "controller_stack", "base.velocity_command"),
+    ("virtual", "controller_stack", "virtual.state"),
 )
 
 

@@ -39,6 +39,7 @@ from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     Steps,
     SurfaceConfig,
     TrajectoryConfig,
+    VelocityServoConfig,
     _finite,
     _length,
     _nonnegative,
@@ -49,6 +50,7 @@ from opspace.systems.operational_space_controller import (
     OperationalSpaceControllerConfig,
 )
 from opspace.systems.singularity_handler import SingularityHandlerConfig
+from opspace.systems.virtual_joint_augmenter import VirtualJointsConfig
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "apps" / "scenarios"
 SCENARIO_SUFFIX = ".scenario.yaml"
@@ -131,6 +133,12 @@ class Scenario:
     base: BaseConfig | None = None
     # A moving target for the controller's null-space posture (§8.5.1).
     posture_reference: BaseEllipse | None = None
+    # Virtual joints (ch. 7): extra columns of J that keep it full rank;
+    # absent (null) by default.
+    virtual_joints: VirtualJointsConfig | None = None
+    # Every joint velocity controlled (§7.3.2: the controller's δq drives the
+    # robot); absent: torque control.
+    velocity_servo: VelocityServoConfig | None = None
 
     def validate(self) -> None:
         """Raises ScenarioError naming the first bad field. Each section
@@ -153,9 +161,18 @@ class Scenario:
             self.sensor.validate("sensor")
             if self.singularity_handler is not None:
                 self.singularity_handler.validate("singularity_handler")
+            if self.virtual_joints is not None:
+                self.virtual_joints.validate("virtual_joints")
         except ValueError as error:
             raise ScenarioError(str(error)) from None
         self.controller_model.validate("controller_model")
+        if self.velocity_servo is not None:
+            self.velocity_servo.validate("velocity_servo")
+            if self.base is not None:
+                raise ScenarioError(
+                    "velocity_servo: a velocity-controlled base (base) and a "
+                    "velocity servo on every joint exclude each other"
+                )
         if self.base is not None:
             self.base.validate("base")
         if self.posture_reference is not None:

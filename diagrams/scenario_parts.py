@@ -426,6 +426,22 @@ class BaseConfig:
 
 
 @dataclass
+class VelocityServoConfig:
+    """Every joint of the robot velocity controlled (the §7.3.2 kinematic
+    control), by the plant's own implicit PD on each actuator with no
+    position gain: τ = damping (δq - q̇) (Drake's PD-controlled actuators)."""
+
+    # [N m s/rad or N s/m], one value for every joint.
+    damping: float = 500.0
+
+    def validate(self, prefix: str) -> None:
+        if not (math.isfinite(self.damping) and 0 < self.damping <= 1e7):
+            raise ScenarioError(
+                f"{prefix}.damping must be in (0, 1e7], got {self.damping}"
+            )
+
+
+@dataclass
 class BaseEllipse:
     """A null-space posture target in which the base runs an ellipse from
     its initial position (§8.5.1), one lap (or `laps`) at rest at both ends."""

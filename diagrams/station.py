@@ -16,6 +16,9 @@ Exported ports (:data:`STATION_INPUTS`, :data:`STATION_OUTPUTS`):
 ``arm.actuation``           in: the arm's joint torques [N m]
 ``base.velocity_command``   in: the base's velocity command [m/s, m/s, rad/s]
                             into its servo (``BaseVelocityServo``)
+                            (or, with every joint velocity controlled:)
+``robot.velocity_command``  in: δq of every joint, tracked by the plant's
+                            own PD-controlled actuators (no position gain)
 ``robot.state``             out: [q; v] of the plant
 ``ft_sensor.wrench_measured`` out: the F/T reading, [f; m] at S in S (the
                             environment on the tool, filtered, with noise)
@@ -25,6 +28,8 @@ Exported ports (:data:`STATION_INPUTS`, :data:`STATION_OUTPUTS`):
 ``plant.body_poses``        out: the plant's body poses
 ``plant.contact_results``   out: the plant's contact results
 ``scene.query_object``      out: SceneGraph's query object (visualizers)
+``robot.net_actuation``     out: the generalized force the actuators apply
+                            (PD terms included)
 =========================== ==================================================
 
 It builds and simulates with only ``robot.actuation`` fixed (a test does).
@@ -46,6 +51,7 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
+from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, RandomSource
 
@@ -66,6 +72,7 @@ STATION_OUTPUTS = (
     "plant.body_poses",
     "plant.contact_results",
     "scene.query_object",
+    "robot.net_actuation",
 )
 
 
@@ -169,6 +176,8 @@ def _add_actuation(builder, scenario: Scenario, plant) -> list:
     or, with a velocity-controlled base, ``arm.actuation`` on the arm's
     joints and ``base.velocity_command`` into the base's servo (whose forces
     move the base's joints)."""
+    if scenario.velocity_servo is not None:
+        return [_add_velocity_servo(builder, scenario, plant)]
     if scenario.base is None:
         return [(plant.get_actuation_input_port(), "robot.actuation")]
     base, arm = scenario.base.velocity_indices(plant, scenario.robot)
@@ -203,6 +212,34 @@ def _add_actuation(builder, scenario: Scenario, plant) -> list:
         (place_arm.get_input_port(), "arm.actuation"),
         (servo.GetInputPort("velocity_command"), "base.velocity_command"),
     ]
+
+
+def _add_velocity_servo(builder, scenario: Scenario, plant):
+    """``robot.velocity_command`` into the desired state [q_d; v_d] = [0; δq]
+    of the PD-controlled actuators (the position gain is zero, so q_d does
+    not matter)."""
+    instances = {
+        plant.get_joint_actuator(i).joint().model_instance()
+        for i in plant.GetJointActuatorIndices()
+    }
+    if len(instances) != 1:
+        raise ScenarioError(
+            f"velocity_servo: robot '{scenario.robot}' has actuators in "
+            f"{len(instances)} model instances; the servo needs one"
+        )
+    (instance,) = instances
+    n = plant.num_actuated_dofs(instance)
+    if n != plant.num_velocities():
+        raise ScenarioError(
+            f"velocity_servo: robot '{scenario.robot}' has unactuated joints"
+        )
+    to_state = builder.AddNamedSystem(
+        "velocity_to_desired_state", MatrixGain(np.vstack([np.zeros((n, n)), np.eye(n)]))
+    )
+    builder.Connect(
+        to_state.get_output_port(), plant.get_desired_state_input_port(instance)
+    )
+    return (to_state.get_input_port(), "robot.velocity_command")
 
 
 def _properties(c) -> ProximityProperties:
@@ -274,6 +311,10 @@ def make_station(scenario: Scenario) -> Station:
                 f"controller: unknown frame '{name}' for robot '{scenario.robot}'"
             )
     q0, X_WT0 = initial_tool_pose(scenario)
+    if scenario.velocity_servo is not None:
+        gains = PdControllerGains(p=0.0, d=scenario.velocity_servo.damping)
+        for index in plant.GetJointActuatorIndices():
+            plant.get_joint_actuator(index).set_controller_gains(gains)
     surfaces = add_surfaces(scenario, plant, X_WT0.translation())
     canopy = add_canopy(scenario, plant, X_WT0.translation())
     plant.Finalize()
@@ -331,6 +372,7 @@ def make_station(scenario: Scenario) -> Station:
         (plant.get_body_poses_output_port(), "plant.body_poses"),
         (plant.get_contact_results_output_port(), "plant.contact_results"),
         (scene_graph.get_query_output_port(), "scene.query_object"),
+        (plant.get_net_actuation_output_port(), "robot.net_actuation"),
     ):
         builder.ExportOutput(port, name)
     diagram = builder.Build()

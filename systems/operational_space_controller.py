@@ -20,6 +20,7 @@
     - velocity_command
     - diagnostics
     - virtual_generalized_force (with virtual joints)
+    - virtual_velocity_command (with virtual joints)
 
 At each tick (default 1 kHz) the controller reads the state, evaluates its
 *own* model of the robot (``controller_plant``: never the simulated plant's
@@ -47,7 +48,11 @@ context; it may carry parameter error) and computes
 
 The optional ``task_reduction`` port (a :class:`~opspace.analysis.osf.TaskReduction`,
 ch. 5) and ``virtual_joints`` port (a :class:`~opspace.analysis.osf.VirtualJoints`,
-ch. 7) change the task Jacobian without changing this law.
+ch. 7) change the task Jacobian without changing this law; the virtual
+joints' share of τ and δq leaves on ``virtual_generalized_force`` and
+``virtual_velocity_command``. ``task_rows`` keeps only some rows of the task
+in W (a planar arm's [vx vy]), a constant reduction when the port carries
+none.
 
 ``diagnostics`` holds, in order (:data:`DIAGNOSTICS_NAMES`): the pose error
 [v; ω] (6) in W, the force error e_f (6) in T on the force axes, σ_min of J,
@@ -142,6 +147,10 @@ class OperationalSpaceControllerConfig:
     # v0 = ½ Σ w_i (kp (q_i - q_d,i)² ...), e.g. only the PUMA's first joint
     # for eq. 8.5, only the base's for the base ellipse of §8.5.1.
     posture_weights: list[float] = field(default_factory=list)
+    # The rows of the task [vx vy vz ωx ωy ωz] in W that the law controls
+    # (1 = kept): all six for a spatial arm, [1, 1, 0, 0, 0, 0] for the
+    # position of a planar arm's tool in the world's x-y plane.
+    task_rows: list[int] = field(default_factory=lambda: [1, 1, 1, 1, 1, 1])
     # Velocity dual (Table 8.1): δx = Ω (V_d - velocity_gain e).
     velocity_gain: float = 10.0  # [1/s]
 
@@ -176,6 +185,15 @@ class OperationalSpaceControllerConfig:
         if len(self.motion_axes) != 6 or any(v not in (0, 1) for v in self.motion_axes):
             raise ValueError(
                 f"{prefix}.motion_axes must be six 0/1 flags, got {self.motion_axes}"
+            )
+        if (
+            len(self.task_rows) != 6
+            or any(v not in (0, 1) for v in self.task_rows)
+            or not any(self.task_rows)
+        ):
+            raise ValueError(
+                f"{prefix}.task_rows must be six 0/1 flags, not all 0, got "
+                f"{self.task_rows}"
             )
         modes = ("measured", "measured_all_axes", "desired", "none")
         if self.force_feedforward not in modes:
@@ -281,6 +299,10 @@ class OperationalSpaceController(LeafSystem):
                     f"{len(config.posture_weights)}"
                 )
             self._posture_w = np.asarray(config.posture_weights, dtype=float)
+        # A constant reduction to the task's rows in W (none: all six).
+        self._task_rows = None
+        if not all(config.task_rows):
+            self._task_rows = TaskReduction(np.eye(6), np.asarray(config.task_rows))
         # Rows and columns of A that the controller's model keeps diagonal
         # only (§8.3: the XR4000's inertia).
         self._diagonal = np.asarray(diagonal_inertia_indices, dtype=int)
@@ -317,6 +339,8 @@ class OperationalSpaceController(LeafSystem):
         if self._k > 0:
             self._tau_v_index = self.DeclareDiscreteState(self._k)
             self.DeclareStateOutputPort("virtual_generalized_force", self._tau_v_index)
+            self._dq_v_index = self.DeclareDiscreteState(self._k)
+            self.DeclareStateOutputPort("virtual_velocity_command", self._dq_v_index)
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=config.period, offset_sec=0.0, update=self._update
         )
@@ -436,10 +460,11 @@ class OperationalSpaceController(LeafSystem):
             dq0 += self._dq0_port.Eval(context)
         dx = Omega @ (V_d - cfg.velocity_gain * e)
 
-        reduction = None
+        reduction = self._task_rows
         if self._reduction_port.HasValue(context):
             value = self._reduction_port.Eval(context)
-            reduction = value if isinstance(value, TaskReduction) else None
+            if isinstance(value, TaskReduction):
+                reduction = value
         virtual = None
         if self._virtual_port.HasValue(context):
             value = self._virtual_port.Eval(context)
@@ -468,6 +493,7 @@ class OperationalSpaceController(LeafSystem):
         discrete_state.set_value(self._dq_index, result.dq)
         if self._k > 0:
             discrete_state.set_value(self._tau_v_index, result.tau_virtual)
+            discrete_state.set_value(self._dq_v_index, result.dq_virtual)
         J_eff = result.J
         sigma_min_sq = float(_dsyevd(J_eff @ J_eff.T, compute_v=0)[0][0])
         low, high = float(result.spectrum[0]), float(result.spectrum[-1])  # of Λ⁻¹

@@ -1,0 +1,98 @@
+"""``opspace compare A B``: two runs' folders side by side (the same robot).
+
+Prints, from each folder's ``log.npz``, the largest difference of every joint
+between the two runs (Fig. 7.6: a two-link arm against the same arm with a
+virtual joint), each run's largest tracking error on every world axis [x y z]
+and [φx φy φz] with the ratio B / A (Figs. 7.13-7.14: the plain OSF against
+the OSF with virtual joints), and each run's largest virtual displacement.
+``--json`` prints the same as JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+AXES = ("x", "y", "z", "phi_x", "phi_y", "phi_z")
+
+
+def _load(folder: Path) -> dict:
+    path = folder / "log.npz"
+    if not path.is_file():
+        raise ValueError(f"compare: {folder} holds no log.npz (not a run's folder)")
+    with np.load(path) as data:
+        return {k: data[k] for k in data.files}
+
+
+def compare_logs(a: dict, b: dict) -> dict:
+    """The figures of the module docstring from two loaded logs.
+
+    Raises:
+        ValueError: the runs have different robots (state sizes).
+    """
+    xa, xb = a["state"], b["state"]
+    if xa.shape[0] != xb.shape[0]:
+        raise ValueError(
+            f"compare: the runs' states differ in size ({xa.shape[0]} vs "
+            f"{xb.shape[0]}): not the same robot"
+        )
+    n = min(xa.shape[1], xb.shape[1])
+    nq = xa.shape[0] // 2
+    joint_diff = np.abs(xa[:nq, :n] - xb[:nq, :n]).max(axis=1)
+    result = {
+        "samples_compared": int(n),
+        "joint_difference_max": [float(v) for v in joint_diff],
+        "axes": list(AXES),
+    }
+    for name, log in (("a", a), ("b", b)):
+        errors = np.vstack([log["derived_e_p_W"], log["derived_e_o_W"]])
+        result[f"error_max_{name}"] = [float(v) for v in np.abs(errors).max(axis=1)]
+        q_v = log.get("derived_q_v")
+        result[f"virtual_displacement_max_{name}"] = (
+            None if q_v is None or q_v.size == 0 else float(np.abs(q_v).max())
+        )
+    result["error_ratio_b_over_a"] = [
+        (eb / ea if ea > 0 else None)
+        for ea, eb in zip(result["error_max_a"], result["error_max_b"], strict=True)
+    ]
+    return result
+
+
+def format_comparison(result: dict, a: str, b: str) -> str:
+    lines = [f"A = {a}", f"B = {b}", ""]
+    diff = result["joint_difference_max"]
+    lines.append(
+        "largest joint difference |q_A - q_B| [rad, m]: "
+        + ", ".join(f"q{i + 1} {v:.3g}" for i, v in enumerate(diff))
+    )
+    lines.append("")
+    lines.append(f"{'axis':8s} {'max |e| A':>12s} {'max |e| B':>12s} {'B / A':>8s}")
+    for axis, ea, eb, ratio in zip(
+        result["axes"], result["error_max_a"], result["error_max_b"],
+        result["error_ratio_b_over_a"], strict=True,
+    ):  # fmt: skip
+        r = "-" if ratio is None else f"{ratio:.3f}"
+        lines.append(f"{axis:8s} {ea:12.4g} {eb:12.4g} {r:>8s}")
+    for name in ("a", "b"):
+        value = result[f"virtual_displacement_max_{name}"]
+        if value is not None:
+            lines.append(f"largest virtual displacement {name.upper()}: {value:.3g}")
+    return "\n".join(lines)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("a", type=Path, help="the first run's folder")
+    parser.add_argument("b", type=Path, help="the second run's folder")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def main(args: argparse.Namespace) -> int:
+    result = compare_logs(_load(args.a), _load(args.b))
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(format_comparison(result, str(args.a), str(args.b)))
+    return 0
