@@ -211,3 +211,30 @@ def handler_figures(t, s, thresholds, inside, e_p_T, e_o_T, window=0.05) -> dict
         "exit_error_jump_m": jump,
         "region_exits": exits,
     }
+
+
+def after_exit_errors(t, det_J, e_p, e_o, relative: float = 1e-3) -> dict:
+    """The tracking error after the run's last pass near a singularity: the
+    samples after the last one where |det J| < ``relative`` × max |det J|
+    (NaN samples of det J are skipped). Keys ``exit_time_s`` (None: never
+    near), ``position_error_max_after_exit_m``,
+    ``orientation_error_max_after_exit_rad`` (over the whole run when never
+    near)."""
+    det = np.abs(np.asarray(det_J, dtype=float))
+    valid = np.isfinite(det)
+    if not valid.any():
+        return {}
+    near = valid & (det < relative * det[valid].max())
+    start, exit_time = 0, None
+    if near.any():
+        last = int(np.flatnonzero(near)[-1])
+        start, exit_time = last + 1, float(t[last])
+    norm_p = np.linalg.norm(e_p[:, start:], axis=0)
+    norm_o = np.linalg.norm(e_o[:, start:], axis=0)
+    return {
+        "exit_time_s": exit_time,
+        "position_error_max_after_exit_m": float(norm_p.max()) if norm_p.size else 0.0,
+        "orientation_error_max_after_exit_rad": (
+            float(norm_o.max()) if norm_o.size else 0.0
+        ),
+    }

@@ -115,12 +115,17 @@ class VirtualJoints:
         tau0_v: k null-space torque on the virtual joints (e.g. the potential
             that holds them at zero, 7.15, 7.19).
         dq0_v: k null-space velocity on the virtual joints (velocity dual).
+        q_v, v_v: the virtual joints' simulated displacement and velocity,
+            when the task error is that of the augmented robot (its tool at
+            X + J_v q_v, moving at V + J_v q̇_v); None: the physical tool's.
     """
 
     J_v: np.ndarray
     A_v: np.ndarray
     tau0_v: np.ndarray
     dq0_v: np.ndarray
+    q_v: np.ndarray | None = None
+    v_v: np.ndarray | None = None
 
 
 def _solve_spd(A: np.ndarray, B: np.ndarray) -> np.ndarray:

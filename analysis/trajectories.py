@@ -488,3 +488,37 @@ class SineSweep:
             np.concatenate([v, np.zeros(3)]),
             np.concatenate([a, np.zeros(3)]),
         )
+
+
+class Waypoints:
+    """Rest-to-rest quintic segments through a list of poses: segment i
+    runs from pose i to pose i + 1 (pose 0: the start) in ``durations[i]``,
+    after ``dwell`` seconds at rest on pose i.
+
+    Args:
+        poses: the poses X_WT, the first where the motion starts (≥ 2).
+        durations: one per segment [s], each > 0.
+        start_time: when the first dwell starts [s].
+        dwell: rest before each segment [s], ≥ 0.
+    """
+
+    def __init__(self, poses, durations, start_time: float = 0.0, dwell: float = 0.0):
+        if len(poses) < 2 or len(durations) != len(poses) - 1:
+            raise ValueError("Waypoints needs ≥ 2 poses and one duration per segment")
+        self.segments = []
+        t = float(start_time)
+        for X0, X1, T in zip(poses[:-1], poses[1:], durations, strict=True):
+            t += dwell
+            self.segments.append(QuinticPointToPoint(X0, X1, T, t))
+            t += T
+
+    @property
+    def end_time(self) -> float:
+        """When the last pose is reached [s]."""
+        return self.segments[-1].end_time
+
+    def evaluate(self, t: float) -> TaskSample:
+        for segment in self.segments[:-1]:
+            if t < segment.end_time:
+                return segment.evaluate(t)
+        return self.segments[-1].evaluate(t)

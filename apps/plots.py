@@ -149,14 +149,31 @@ def plot_canopy(out: Path, canopy, p_WT, f_normal, in_contact, title) -> Path:
     return _save(fig, out / "canopy_path.png")
 
 
-def plot_det_J(out: Path, t, det, title) -> Path:
-    """det J of the arm alone on the base (Fig. 8.8's middle plot)."""
+def plot_det_J(out: Path, t, det, title, *, arm_only: bool = True) -> Path:
+    """det J of the arm alone on the base (Fig. 8.8's middle plot), or of
+    the robot's task Jacobian (Fig. 7.12's bottom plot)."""
     fig, ax = plt.subplots(figsize=(8, 3))
     keep = np.isfinite(det)
     ax.plot(t[keep], det[keep], lw=1.0)
     ax.axhline(0.0, color="r", lw=0.8, ls=":")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("det J (arm alone)")
-    ax.set_title(f"{title}: determinant of the arm's 6 × 6 Jacobian")
+    which = "the arm's 6 × 6 Jacobian" if arm_only else "the task Jacobian J"
+    ax.set_ylabel("det J (arm alone)" if arm_only else "det J")
+    ax.set_title(f"{title}: determinant of {which}")
     ax.grid(True, alpha=0.3)
-    return _save(fig, out / "det_J_arm.png")
+    return _save(fig, out / ("det_J_arm.png" if arm_only else "det_J.png"))
+
+
+def plot_virtual(out: Path, t, q_v, names, kinds, title) -> Path:
+    """The virtual joints' simulated displacements (ch. 7): prismatic in mm,
+    revolute in mrad."""
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for row, name, kind in zip(q_v, names, kinds, strict=True):
+        unit = "mm" if kind == "prismatic" else "mrad"
+        ax.plot(t, 1e3 * row, lw=1.0, label=f"{name} [{unit}]")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("q_v [mm, mrad]")
+    ax.set_title(f"{title}: virtual joint displacements")
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(True, alpha=0.3)
+    return _save(fig, out / "virtual_joints.png")

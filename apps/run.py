@@ -173,6 +173,12 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
         plots.plot_canopy(out_dir, canopy, series["p_WT"], f_normal, touching, name)
     if "det_J_arm" in series:
         plots.plot_det_J(out_dir, t, series["det_J_arm"], name)
+    if "det_J" in series and np.isfinite(series["det_J"]).any():
+        plots.plot_det_J(out_dir, t, series["det_J"], name, arm_only=False)
+    if "q_v" in series:
+        joints_v = scenario.virtual_joints.joints
+        plots.plot_virtual(out_dir, t, series["q_v"], [j.name for j in joints_v],
+                           [j.type for j in joints_v], name)  # fmt: skip
     if "base_q" in series:
         plots.plot_base(out_dir, t, series["base_q"], series["base_v"],
                         series["base_command"], name)  # fmt: skip

@@ -230,6 +230,9 @@ def compute_metrics(
         metrics["det_J_min_abs"], series["det_J"] = _det_J_task(
             plant, tool, x[:nq], scenario.controller.task_rows
         )
+        metrics.update(
+            mx.after_exit_errors(t, series["det_J"], pose["e_p_T"], pose["e_o_T"])
+        )
     arm_joints = [j for j in _one_dof_joints(plant) if not j.startswith("base_")]
     if len(arm_joints) == 6 and plant.num_velocities() > 6:
         metrics["det_J_arm_min_abs"], series["det_J_arm"] = _det_J_arm(

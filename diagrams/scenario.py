@@ -34,6 +34,7 @@ from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     ReferenceStart,
     ScenarioError,
     SineSweep,
+    Waypoints,
     Sinusoid,
     Square,
     Steps,

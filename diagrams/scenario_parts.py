@@ -195,6 +195,44 @@ class QuinticToPose:
 
 
 @dataclass
+class Waypoints:
+    """Rest-to-rest task-space quintics (straight lines, fixed-axis
+    rotations) from the initial pose through the tool's poses at the
+    configurations `q_goals`, one segment each, with a rest before each."""
+
+    start_time: float = 0.0  # [s]
+    # The configurations whose tool poses are the waypoints [deg revolute,
+    # m prismatic], one list a waypoint.
+    q_goals: list[list[float]] = field(default_factory=list)
+    durations: list[float] = field(default_factory=list)  # one a segment [s]
+    dwell: float = 0.0  # rest before each segment [s]
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start_time", self.start_time)
+        _nonnegative(f"{prefix}.dwell", self.dwell)
+        if not self.q_goals:
+            raise ScenarioError(f"{prefix}.q_goals needs at least one configuration")
+        if len(self.durations) != len(self.q_goals):
+            raise ScenarioError(
+                f"{prefix}.durations needs one value per waypoint "
+                f"({len(self.q_goals)}), got {len(self.durations)}"
+            )
+        for value in self.durations:
+            _positive(f"{prefix}.durations", value)
+
+    def make(self, start: ReferenceStart) -> tr.Waypoints:
+        """The reference, from the robot's initial state."""
+        context = start.plant.CreateDefaultContext()
+        frame = start.plant.GetFrameByName(start.operational_frame)
+        poses = [start.X_WT0]
+        for i, values in enumerate(self.q_goals):
+            q = start.configuration(values, f"trajectory.q_goals[{i}]")
+            start.plant.SetPositions(context, q)
+            poses.append(frame.CalcPoseInWorld(context))
+        return tr.Waypoints(poses, self.durations, self.start_time, self.dwell)
+
+
+@dataclass
 class SineSweep:
     """A polishing sweep: p(t) = p0 + v (t - t0) + A sin(2π f (t - t0)) per
     world axis, from the initial pose, at a fixed orientation."""
@@ -224,6 +262,7 @@ class SineSweep:
 #: The trajectory variants; YAML selects one by its tag.
 TrajectoryConfig = (
     Hold | Quintic | Ellipse | Sinusoid | JointPath | QuinticToPose | SineSweep
+    | Waypoints
 )
 
 

@@ -394,11 +394,26 @@ class OperationalSpaceController(LeafSystem):
         g = ts.gravity_vector(plant, pc)
         V_WT = J @ v
 
+        virtual = None
+        if self._virtual_port.HasValue(context):
+            value = self._virtual_port.Eval(context)
+            virtual = value if isinstance(value, VirtualJoints) else None
+        if self._k > 0 and virtual is None:
+            raise RuntimeError(
+                "controller: declared with virtual joints but 'virtual_joints' "
+                "carries none"
+            )
+
         # Motion law (2.2) in W.
         X_d = self._X_port.Eval(context)
         e = np.empty(6)
         e[:3] = X_WT.translation() - X_d.translation()
         e[3:] = ts.orientation_error(R_WT, X_d.rotation().matrix())
+        if virtual is not None and virtual.q_v is not None:
+            # The augmented robot's tool (ch. 7): displaced by the virtual
+            # joints, to first order J_v q_v (see VirtualJointAugmenter).
+            e += virtual.J_v @ virtual.q_v
+            V_WT = V_WT + virtual.J_v @ virtual.v_v
         V_d = self._V_port.Eval(context)
         f_star_motion = self._A_port.Eval(context) - self._kv * (V_WT - V_d)
         f_star_motion -= self._kp * e
@@ -465,16 +480,6 @@ class OperationalSpaceController(LeafSystem):
             value = self._reduction_port.Eval(context)
             if isinstance(value, TaskReduction):
                 reduction = value
-        virtual = None
-        if self._virtual_port.HasValue(context):
-            value = self._virtual_port.Eval(context)
-            virtual = value if isinstance(value, VirtualJoints) else None
-        if self._k > 0 and virtual is None:
-            raise RuntimeError(
-                "controller: declared with virtual joints but 'virtual_joints' "
-                "carries none"
-            )
-
         args = (J, Jdot_v, A, b, g, f_star, f_ff, tau0, dx, dq0)
         options = dict(reduction=reduction, virtual=virtual, rcond=cfg.rcond)
         singular = 0.0

@@ -84,6 +84,11 @@ class VirtualJointsConfig:
     damping: float = 40.0  # d [1/s], torque control
     # Multiplies every joint's inertia (one key to sweep, §7.3.4's claim).
     inertia_scale: float = 1.0
+    # Whose tool the task error is measured on: "augmented" (the robot with
+    # its virtual joints: the physical tool displaced by J_v q_v, moving at
+    # V + J_v q̇_v) or "physical" (the real tool only; unstable where the
+    # virtual joints take most of the motion, see docs/virtual_joints.md).
+    task_feedback: str = "augmented"
 
     def validate(self, prefix: str = "virtual_joints") -> None:
         if not self.joints:
@@ -96,6 +101,11 @@ class VirtualJointsConfig:
         if not (math.isfinite(self.inertia_scale) and 0 < self.inertia_scale <= 1e6):
             raise ValueError(
                 f"{prefix}.inertia_scale must be in (0, 1e6], got {self.inertia_scale}"
+            )
+        if self.task_feedback not in ("augmented", "physical"):
+            raise ValueError(
+                f"{prefix}.task_feedback must be augmented or physical, got "
+                f"{self.task_feedback!r}"
             )
         for name in ("gain", "damping"):
             value = getattr(self, name)
@@ -199,6 +209,8 @@ class VirtualJointAugmenter(LeafSystem):
                 A_v=self._A_v,
                 tau0_v=vj.potential_torque(self._A_v, q_v, v_v, cfg.gain, cfg.damping),
                 dq0_v=vj.potential_velocity(q_v, cfg.gain),
+                q_v=q_v.copy() if cfg.task_feedback == "augmented" else None,
+                v_v=v_v.copy() if cfg.task_feedback == "augmented" else None,
             )
         )
 

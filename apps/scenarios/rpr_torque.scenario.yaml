@@ -15,4 +15,4 @@ virtual_joints:
   gain: 1600.0     # k of (7.2) [1/s²]
   damping: 80.0    # [1/s], critical with k
   joints:
-  - {name: d_v, type: prismatic, frame: link1, axis: [1, 0, 0], inertia: 10.0}
+  - {name: d_v, type: prismatic, frame: link1, axis: [1, 0, 0], inertia: 100.0}
