@@ -64,8 +64,8 @@ from opspace.systems.operational_space_controller import (
 )
 from opspace.systems.posture_reference import PostureReference
 from opspace.systems.singularity_handler import SingularityHandler
-from opspace.systems.virtual_joint_augmenter import VirtualJointAugmenter
 from opspace.systems.task_trajectory import TaskTrajectory
+from opspace.systems.virtual_joint_augmenter import VirtualJointAugmenter
 
 STACK_INPUTS = ("robot.state", "ft_sensor.wrench_measured")
 STACK_OUTPUTS = (
@@ -174,7 +174,11 @@ def _add_controller(builder, scenario: Scenario, reference, force_reference, mod
             )
         diagonal.append(plant.GetJointByName(name).velocity_start())
     try:
-        k = 0 if scenario.virtual_joints is None else len(scenario.virtual_joints.joints)
+        k = (
+            0
+            if scenario.virtual_joints is None
+            else len(scenario.virtual_joints.joints)
+        )
         controller = OperationalSpaceController(
             plant, scenario.controller, controller_context=context,
             diagonal_inertia_indices=diagonal, num_virtual_joints=k,
@@ -310,7 +314,10 @@ def make_controller_stack(
         outputs.append((augmenter.GetOutputPort("virtual_state"), "virtual.state"))
     outputs += mobile
     if scenario.velocity_servo is not None:
-        command = (controller.GetOutputPort("velocity_command"), "robot.velocity_command")
+        command = (
+            controller.GetOutputPort("velocity_command"),
+            "robot.velocity_command",
+        )
     else:
         command = (controller.GetOutputPort("generalized_force"), "robot.actuation")
     for port, name in (

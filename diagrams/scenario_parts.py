@@ -261,7 +261,13 @@ class SineSweep:
 
 #: The trajectory variants; YAML selects one by its tag.
 TrajectoryConfig = (
-    Hold | Quintic | Ellipse | Sinusoid | JointPath | QuinticToPose | SineSweep
+    Hold
+    | Quintic
+    | Ellipse
+    | Sinusoid
+    | JointPath
+    | QuinticToPose
+    | SineSweep
     | Waypoints
 )
 

@@ -234,7 +234,8 @@ def _add_velocity_servo(builder, scenario: Scenario, plant):
             f"velocity_servo: robot '{scenario.robot}' has unactuated joints"
         )
     to_state = builder.AddNamedSystem(
-        "velocity_to_desired_state", MatrixGain(np.vstack([np.zeros((n, n)), np.eye(n)]))
+        "velocity_to_desired_state",
+        MatrixGain(np.vstack([np.zeros((n, n)), np.eye(n)])),
     )
     builder.Connect(
         to_state.get_output_port(), plant.get_desired_state_input_port(instance)

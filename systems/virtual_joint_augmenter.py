@@ -29,7 +29,6 @@ and the controller at tick j reads the state of tick j−1: the virtual loop
 has one period of delay, as a discrete sensor would.
 """
 
-
 import math
 from dataclasses import dataclass, field
 
@@ -70,7 +69,9 @@ class VirtualJointConfig:
         if not np.linalg.norm(self.axis) > 1e-9:
             raise ValueError(f"{prefix}.axis must not be zero")
         if not (math.isfinite(self.inertia) and 0 < self.inertia <= 1e6):
-            raise ValueError(f"{prefix}.inertia must be in (0, 1e6], got {self.inertia}")
+            raise ValueError(
+                f"{prefix}.inertia must be in (0, 1e6], got {self.inertia}"
+            )
 
 
 @dataclass

@@ -109,3 +109,20 @@ def test_the_full_run_diagram_tracks():
     assert set(counts.values()) == {501}, counts
     diagnostics = logs["diagnostics"]
     assert np.abs(diagnostics[:3]).max() < 1e-4  # position error [m]
+
+
+def test_velocity_servo_station_tracks_a_velocity_command():
+    """velocity_servo: every joint follows robot.velocity_command through the
+    plant's own PD actuators (no position gain), and robot.actuation is gone."""
+    scenario = load_scenario("rpr_kinematic")
+    station = make_station(scenario)
+    names = _port_names(station.diagram, "input")
+    assert names == ("robot.velocity_command",)
+    simulator = Simulator(station.diagram)
+    context = simulator.get_mutable_context()
+    station.set_initial_state(context)
+    command = np.array([0.3, -0.2])
+    station.diagram.GetInputPort("robot.velocity_command").FixValue(context, command)
+    simulator.AdvanceTo(0.5)
+    v = station.diagram.GetOutputPort("robot.state").Eval(context)[2:]
+    np.testing.assert_allclose(v, command, rtol=0.05)

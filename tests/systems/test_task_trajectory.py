@@ -108,3 +108,24 @@ def test_force_reference_steps_and_ramp():
     ramped = ForceReference([(0.0, [0] * 6), (1.0, [0, 0, 10, 0, 0, 0])], ramp_time=0.5)
     assert ramped.value_at(1.25)[2] == pytest.approx(5.0)
     assert ramped.value_at(1.6)[2] == pytest.approx(10.0)
+
+
+def test_waypoints_rest_at_each_pose_and_are_continuous():
+    from opspace.analysis.trajectories import Waypoints
+
+    X2 = RigidTransform(RollPitchYaw(0.1, 0.1, 0.1), [0.5, -0.1, 0.3])
+    path = Waypoints([X0, X1, X2], [1.0, 2.0], start_time=0.5, dwell=0.25)
+    assert path.end_time == pytest.approx(0.5 + 0.25 + 1.0 + 0.25 + 2.0)
+    for t, X in ((0.0, X0), (0.75, X0), (1.75, X1), (2.0, X1), (4.0, X2), (9.0, X2)):
+        sample = path.evaluate(t)
+        np.testing.assert_allclose(
+            sample.X_WT.GetAsMatrix4(), X.GetAsMatrix4(), atol=1e-12
+        )
+        np.testing.assert_allclose(sample.V_WT_W, 0.0, atol=1e-12)
+    # across the seam between the segments, position is continuous
+    before, after = path.evaluate(1.75 - 1e-6), path.evaluate(1.75 + 1e-6)
+    np.testing.assert_allclose(
+        before.X_WT.translation(), after.X_WT.translation(), atol=1e-9
+    )
+    with pytest.raises(ValueError, match="one duration per segment"):
+        Waypoints([X0, X1], [1.0, 2.0])
