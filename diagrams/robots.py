@@ -215,7 +215,8 @@ ROBOTS: dict[str, RobotSpec] = {
             wrist_frame="tool",
             frames=("link1", "link2", "tool"),
             poses={"home": (30.0, 60.0), "stretched": (30.0, 0.0)},
-            camera=((0.4, -1.2, 1.6), (0.4, 0.4, 0.0)),
+            floor_z=-0.08,  # below the base's disc: the arm moves in z = 0
+            camera=((0.3, -0.9, 1.4), (0.3, 0.45, 0.0)),
             triad_length=0.1,
             dh_parameters={"l1": 0.6, "l2": 0.5},
             task_rows=(0, 1),
