@@ -41,6 +41,9 @@ def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes, task_rows=None) -> dict
     e_o_W = np.zeros((3, N))
     for k in range(N):
         q = X_desired[3:, k]
+        if not (np.isfinite(X_desired[:, k]).all() and np.isfinite(p_WT[:, k]).all()):
+            e_p_W[:, k] = e_o_W[:, k] = e_p[:, k] = e_o[:, k] = np.nan
+            continue  # a reference (or a state) that read NaN: no error there
         R_d = RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix()
         R = R_WT[k]
         e_p_W[:, k] = rows[:3] * (p_WT[:, k] - X_desired[:3, k])
@@ -49,6 +52,12 @@ def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes, task_rows=None) -> dict
         e_o[:, k] = sigma[3:] * (R.T @ e_o_W[:, k])
     norm_p = np.linalg.norm(e_p, axis=0)
     norm_o = np.linalg.norm(e_o, axis=0)
+    valid = np.isfinite(norm_p)
+    if not valid.any():
+        return {"e_p_W": e_p_W, "e_o_W": e_o_W, "e_p_T": e_p, "e_o_T": e_o,
+                "position_error_max_m": None, "position_error_rms_m": None,
+                "orientation_error_max_rad": None}  # fmt: skip
+    norm_p, norm_o = norm_p[valid], norm_o[valid]
     return {
         "e_p_W": e_p_W,
         "e_o_W": e_o_W,

@@ -203,9 +203,10 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
 
 def format_metrics(metrics: dict) -> str:
     """The metrics as an aligned two-column table."""
-    width = max(len(k) for k in metrics)
+    shown = {k: v for k, v in metrics.items() if k != "warnings"}  # on stderr
+    width = max(len(k) for k in shown)
     lines = []
-    for key, value in metrics.items():
+    for key, value in shown.items():
         if isinstance(value, float):
             text = f"{value:.6g}"
         else:
@@ -280,6 +281,8 @@ def main(args: argparse.Namespace) -> int:
     print(format_metrics(result.metrics))
     replay = "" if args.no_replay else ", replay.html"
     print(f"wrote    {out_dir}/ (metrics.json, log.npz, *.png{replay})")
+    for warning in result.metrics.get("warnings", []):
+        print(f"opspace run: warning: {warning}", file=sys.stderr)
     if result.metrics["stopped"] is not None:
         print(
             f"opspace run: the simulation stopped {result.metrics['stopped']}; "

@@ -54,6 +54,7 @@ from pydrake.multibody.tree import BodyIndex, SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain
 
+from opspace.analysis.faults import NanReference
 from opspace.analysis.trajectories import JointEllipse
 from opspace.diagrams.robots import get_robot, make_robot_plant
 from opspace.diagrams.scenario import ReferenceStart, Scenario, ScenarioError
@@ -117,9 +118,10 @@ def _add_references(builder, scenario: Scenario, X_WT0: RigidTransform, q0):
         X_WT0, q0, make_robot_plant(scenario.robot),
         scenario.controller.operational_frame,
     )  # fmt: skip
-    trajectory = builder.AddNamedSystem(
-        "task_trajectory", TaskTrajectory(scenario.trajectory.make(start))
-    )
+    reference = scenario.trajectory.make(start)
+    if scenario.faults.reference_nan:
+        reference = NanReference(reference, scenario.faults.reference_nan)
+    trajectory = builder.AddNamedSystem("task_trajectory", TaskTrajectory(reference))
     force_reference = builder.AddNamedSystem(
         "force_reference",
         ForceReference(scenario.force_steps(), scenario.force.ramp_time),
@@ -248,7 +250,8 @@ def _add_base_interface(builder, scenario: Scenario, controller, plant):
     base, arm = scenario.base.velocity_indices(plant, scenario.robot)
     nv = plant.num_velocities()
     interface = builder.AddNamedSystem(
-        "base_interface", BaseVelocityInterface(nv, base, scenario.base.link)
+        "base_interface",
+        BaseVelocityInterface(nv, base, scenario.base.link, scenario.faults.link_loss),
     )
     builder.Connect(
         controller.GetOutputPort("velocity_command"),

@@ -257,6 +257,73 @@ def compute_metrics(
     metrics["real_time_factor"] = simulated / wall if wall > 0 else None
     diagnostics = Diagnostics(logs["diagnostics"])
     metrics["saturated_fraction"] = float(np.mean(diagnostics.saturated > 0))
+    metrics["safe_mode_fraction"] = float(np.mean(diagnostics.safe_mode > 0))
+    metrics["non_finite_state"] = bool(not np.isfinite(x).all())
     metrics["partial"] = partial
     metrics["stopped"] = stopped
+    metrics["warnings"] = run_warnings(
+        scenario, plant, metrics, aligned["X_desired"][:3]
+    )
     return metrics, series
+
+
+#: Above this share of the ticks, saturation is worth a warning.
+SATURATION_WARNING = 0.05
+
+
+def reach_bound(plant, frame_name: str) -> tuple[object, float] | None:
+    """(the first body of the chain from the world to ``frame_name``, an
+    upper bound on the frame's distance from that body's origin): the sum of
+    the lengths of the chain's fixed offsets (every joint's frames on its
+    parent and child, the frame's offset on its body). None when a joint on
+    the way is not revolute (a prismatic or planar joint has no bound)."""
+    context = plant.CreateDefaultContext()
+    frame = plant.GetFrameByName(frame_name)
+    body = frame.body()
+    total = float(np.linalg.norm(frame.GetFixedPoseInBodyFrame().translation()))
+    joints = {plant.get_joint(i).child_body().index(): plant.get_joint(i)
+              for i in plant.GetJointIndices()}  # fmt: skip
+    base = body
+    while body.index() in joints:
+        joint = joints[body.index()]
+        if joint.type_name() == "weld" and joint.parent_body().index() == 0:
+            break  # the body welded to the world: the base
+        if joint.type_name() not in ("revolute", "weld"):
+            return None
+        for f in (joint.frame_on_parent(), joint.frame_on_child()):
+            total += float(np.linalg.norm(f.GetFixedPoseInBodyFrame().translation()))
+        body = base = joint.parent_body()
+    del context
+    return base, total
+
+
+def run_warnings(scenario, plant, metrics: dict, p_desired) -> list[str]:
+    """Questionable runs, said in words: a large share of saturated ticks,
+    the safe mode, a reference that leaves the robot's reach (a fixed-base
+    robot: the distance from its base body beyond the chain's length)."""
+    warnings = []
+    share = metrics.get("saturated_fraction") or 0.0
+    if share > SATURATION_WARNING:
+        warnings.append(
+            f"the torques saturated in {100 * share:.1f} % of the control ticks"
+        )
+    safe = metrics.get("safe_mode_fraction") or 0.0
+    if safe > 0:
+        warnings.append(
+            f"the controller was in safe mode (non-finite inputs) in "
+            f"{100 * safe:.2f} % of the control ticks"
+        )
+    if scenario.base is None:
+        bound = reach_bound(plant, scenario.controller.operational_frame)
+        finite = p_desired[:, np.isfinite(p_desired).all(axis=0)]
+        if bound is not None and finite.size:
+            base, reach = bound
+            context = plant.CreateDefaultContext()
+            p_base = base.EvalPoseInWorld(context).translation()
+            far = float(np.linalg.norm(finite - p_base[:, None], axis=0).max())
+            if far > reach:
+                warnings.append(
+                    f"the reference leaves the robot's reach: {far:.3f} m from "
+                    f"{base.name()}, the arm reaches at most {reach:.3f} m"
+                )
+    return warnings

@@ -25,6 +25,8 @@ from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     CanopyConfig,
     Ellipse,
     EnvironmentConfig,
+    FaultsConfig,
+    FaultWindow,
     ForceReferenceConfig,
     ForceStep,
     Hold,
@@ -33,6 +35,7 @@ from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     QuinticToPose,
     ReferenceStart,
     ScenarioError,
+    SensorFault,
     SineSweep,
     Sinusoid,
     Square,
@@ -140,6 +143,8 @@ class Scenario:
     # Every joint velocity controlled (§7.3.2: the controller's δq drives the
     # robot); absent: torque control.
     velocity_servo: VelocityServoConfig | None = None
+    # Injected faults (reliability tests); none by default.
+    faults: FaultsConfig = field(default_factory=FaultsConfig)
 
     def validate(self) -> None:
         """Raises ScenarioError naming the first bad field. Each section
@@ -181,6 +186,11 @@ class Scenario:
         self.trajectory.validate("trajectory")
         self.force.validate("force")
         self.environment.validate("environment")
+        self.faults.validate("faults")
+        if self.faults.link_loss and self.base is None:
+            raise ScenarioError(
+                "faults.link_loss needs a velocity-controlled base (base)"
+            )
         self.metrics.validate("metrics")
 
     def force_steps(self) -> list[tuple[float, list[float]]]:

@@ -197,38 +197,56 @@ class QuinticToPose:
 @dataclass
 class Waypoints:
     """Rest-to-rest task-space quintics (straight lines, fixed-axis
-    rotations) from the initial pose through the tool's poses at the
-    configurations `q_goals`, one segment each, with a rest before each."""
+    rotations) from the initial pose through waypoints, one segment each,
+    with a rest before each: the tool's poses at the configurations
+    `q_goals`, or the initial pose moved by `displacements` (world-frame
+    translations from the initial position, orientation kept)."""
 
     start_time: float = 0.0  # [s]
     # The configurations whose tool poses are the waypoints [deg revolute,
-    # m prismatic], one list a waypoint.
+    # m prismatic], one list a waypoint ...
     q_goals: list[list[float]] = field(default_factory=list)
+    # ... or translations [m] of the initial pose, one list a waypoint.
+    displacements: list[list[float]] = field(default_factory=list)
     durations: list[float] = field(default_factory=list)  # one a segment [s]
     dwell: float = 0.0  # rest before each segment [s]
 
     def validate(self, prefix: str) -> None:
         _nonnegative(f"{prefix}.start_time", self.start_time)
         _nonnegative(f"{prefix}.dwell", self.dwell)
-        if not self.q_goals:
-            raise ScenarioError(f"{prefix}.q_goals needs at least one configuration")
-        if len(self.durations) != len(self.q_goals):
+        if bool(self.q_goals) == bool(self.displacements):
             raise ScenarioError(
-                f"{prefix}.durations needs one value per waypoint "
-                f"({len(self.q_goals)}), got {len(self.durations)}"
+                f"{prefix}: give the waypoints as q_goals or as displacements "
+                "(one of the two)"
+            )
+        count = len(self.q_goals or self.displacements)
+        if len(self.durations) != count:
+            raise ScenarioError(
+                f"{prefix}.durations needs one value per waypoint ({count}), "
+                f"got {len(self.durations)}"
             )
         for value in self.durations:
             _positive(f"{prefix}.durations", value)
+        for i, d in enumerate(self.displacements):
+            _length(f"{prefix}.displacements[{i}]", d, 3)
+            for value in d:
+                _finite(f"{prefix}.displacements[{i}]", value)
 
     def make(self, start: ReferenceStart) -> tr.Waypoints:
         """The reference, from the robot's initial state."""
-        context = start.plant.CreateDefaultContext()
-        frame = start.plant.GetFrameByName(start.operational_frame)
         poses = [start.X_WT0]
-        for i, values in enumerate(self.q_goals):
-            q = start.configuration(values, f"trajectory.q_goals[{i}]")
-            start.plant.SetPositions(context, q)
-            poses.append(frame.CalcPoseInWorld(context))
+        if self.displacements:
+            p0, R0 = start.X_WT0.translation(), start.X_WT0.rotation()
+            poses += [
+                RigidTransform(R0, p0 + np.asarray(d)) for d in self.displacements
+            ]
+        else:
+            context = start.plant.CreateDefaultContext()
+            frame = start.plant.GetFrameByName(start.operational_frame)
+            for i, values in enumerate(self.q_goals):
+                q = start.configuration(values, f"trajectory.q_goals[{i}]")
+                start.plant.SetPositions(context, q)
+                poses.append(frame.CalcPoseInWorld(context))
         return tr.Waypoints(poses, self.durations, self.start_time, self.dwell)
 
 
@@ -484,6 +502,62 @@ class VelocityServoConfig:
             raise ScenarioError(
                 f"{prefix}.damping must be in (0, 1e7], got {self.damping}"
             )
+
+
+@dataclass
+class FaultWindow:
+    """A time window [start, start + duration) [s]."""
+
+    start: float = 0.0
+    duration: float = 0.05
+
+    def validate(self, prefix: str) -> None:
+        _nonnegative(f"{prefix}.start", self.start)
+        _positive(f"{prefix}.duration", self.duration)
+
+
+@dataclass
+class SensorFault:
+    """A fault of the F/T reading: "nan" or "stale" (dropouts) or "spike"
+    (the reading plus `wrench`) inside its window."""
+
+    kind: str = "nan"
+    start: float = 0.0  # [s]
+    duration: float = 0.05  # [s]
+    wrench: list[float] = field(default_factory=lambda: [0.0] * 6)  # [N, N m] in S
+
+    def validate(self, prefix: str) -> None:
+        if self.kind not in ("nan", "stale", "spike"):
+            raise ScenarioError(
+                f"{prefix}.kind must be nan, stale or spike, got {self.kind!r}"
+            )
+        _nonnegative(f"{prefix}.start", self.start)
+        _positive(f"{prefix}.duration", self.duration)
+        _length(f"{prefix}.wrench", self.wrench, 6)
+        for value in self.wrench:
+            _finite(f"{prefix}.wrench", value)
+
+
+@dataclass
+class FaultsConfig:
+    """Injected faults, for reliability tests (docs/reliability.md)."""
+
+    # Faults of the F/T sensor's reading.
+    sensor: list[SensorFault] = field(default_factory=list)
+    # Windows in which no packet of the base's link arrives (a velocity-
+    # controlled base; its watchdog, base.link.watchdog, stops the base).
+    link_loss: list[FaultWindow] = field(default_factory=list)
+    # Windows in which the motion reference reads NaN.
+    reference_nan: list[FaultWindow] = field(default_factory=list)
+
+    def validate(self, prefix: str) -> None:
+        for name in ("sensor", "link_loss", "reference_nan"):
+            for i, item in enumerate(getattr(self, name)):
+                item.validate(f"{prefix}.{name}[{i}]")
+
+    @property
+    def empty(self) -> bool:
+        return not (self.sensor or self.link_loss or self.reference_nan)
 
 
 @dataclass

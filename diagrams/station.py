@@ -21,7 +21,8 @@ Exported ports (:data:`STATION_INPUTS`, :data:`STATION_OUTPUTS`):
                             own PD-controlled actuators (no position gain)
 ``robot.state``             out: [q; v] of the plant
 ``ft_sensor.wrench_measured`` out: the F/T reading, [f; m] at S in S (the
-                            environment on the tool, filtered, with noise)
+                            environment on the tool, filtered, with noise;
+                            with the scenario's injected sensor faults)
 ``contact.wrench_true``     out: the contact solver's wrench on the tool body,
                             [f; m] at S in S
 ``tool.pose``               out: X_WT of the operational frame (RigidTransform)
@@ -61,6 +62,7 @@ from opspace.diagrams.scenario import Scenario, ScenarioError
 from opspace.systems.base_velocity_servo import BaseVelocityServo
 from opspace.systems.force_torque_sensor import ForceTorqueSensor
 from opspace.systems.frame_pose import FramePose
+from opspace.systems.sensor_faults import SensorFaults
 from opspace.systems.true_contact_wrench import TrueContactWrench
 
 STATION_INPUTS = ("robot.actuation",)
@@ -343,6 +345,14 @@ def make_station(scenario: Scenario) -> Station:
             RandomSource(RandomDistribution.kGaussian, 6, scenario.sensor.period),
         )
         builder.Connect(noise.get_output_port(), sensor.GetInputPort("noise"))
+    reading = sensor.GetOutputPort("wrench_measured")
+    if scenario.faults.sensor:
+        faults = builder.AddNamedSystem(
+            "sensor_faults",
+            SensorFaults(scenario.faults.sensor, scenario.sensor.period),
+        )
+        builder.Connect(reading, faults.GetInputPort("wrench_in"))
+        reading = faults.GetOutputPort("wrench_out")
     true_wrench = builder.AddNamedSystem(
         "true_contact_wrench", TrueContactWrench(plant, scene_graph)
     )
@@ -367,7 +377,7 @@ def make_station(scenario: Scenario) -> Station:
         builder.ExportInput(port, name)
     for port, name in (
         (plant.get_state_output_port(), "robot.state"),
-        (sensor.GetOutputPort("wrench_measured"), "ft_sensor.wrench_measured"),
+        (reading, "ft_sensor.wrench_measured"),
         (true_wrench.GetOutputPort("wrench"), "contact.wrench_true"),
         (tool_pose.GetOutputPort("X_WF"), "tool.pose"),
         (plant.get_body_poses_output_port(), "plant.body_poses"),

@@ -19,6 +19,12 @@ the first arrives).
 
 The samples in flight are the system's discrete state (a ring of the last
 ones and their stamps), so that a delay longer than T_b works.
+
+**Lost packets and the watchdog.** Inside a loss window (an injected fault)
+no sample is sent. The base's side stops the base, as a watchdog would, when
+the latest sample it holds is more than ``watchdog`` seconds older than it
+should be (t − delay − stamp > watchdog): the output is then zero until a
+new sample arrives.
 """
 
 import math
@@ -26,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
+
+from opspace.analysis.faults import in_window
 
 
 @dataclass
@@ -38,12 +46,19 @@ class BaseLinkConfig:
     # plausible round trip on a dedicated 100 Mbit/s link with two PCs'
     # network stacks in it (stated, not measured).
     delay: float = 0.004
+    # The base stops when no new command has arrived for this long [s]
+    # (beyond the link's delay); 0 turns the watchdog off.
+    watchdog: float = 0.05
 
     def validate(self, prefix: str = "base.link") -> None:
         if not (math.isfinite(self.rate) and 0 < self.rate <= 10000):
             raise ValueError(f"{prefix}.rate must be in (0, 10000] Hz, got {self.rate}")
         if not (math.isfinite(self.delay) and 0 <= self.delay <= 1.0):
             raise ValueError(f"{prefix}.delay must be in [0, 1] s, got {self.delay}")
+        if not (math.isfinite(self.watchdog) and 0 <= self.watchdog <= 10.0):
+            raise ValueError(
+                f"{prefix}.watchdog must be in [0, 10] s, got {self.watchdog}"
+            )
 
 
 class BaseVelocityInterface(LeafSystem):
@@ -53,10 +68,14 @@ class BaseVelocityInterface(LeafSystem):
         num_velocities: n, the size of the controller's δq.
         base_indices: the entries of δq that belong to the base, in order.
         config: a :class:`BaseLinkConfig`.
+        loss_windows: objects with ``start``, ``duration``: no packet is
+            sent inside them (injected faults).
     """
 
-    def __init__(self, num_velocities: int, base_indices, config: BaseLinkConfig):
+    def __init__(self, num_velocities: int, base_indices, config: BaseLinkConfig,
+                 loss_windows=()):  # fmt: skip
         super().__init__()
+        self._losses = list(loss_windows)
         config.validate()
         self._config = config
         self._indices = np.asarray(base_indices, dtype=int)
@@ -85,6 +104,8 @@ class BaseVelocityInterface(LeafSystem):
         return self._period
 
     def _sample(self, context, discrete_state) -> None:
+        if in_window(context.get_time(), self._losses) >= 0:
+            return  # the packet is lost
         k = self._k
         ring = discrete_state.get_mutable_value(self._ring)
         slot = int(context.get_discrete_state(self._next).GetAtIndex(0))
@@ -105,4 +126,10 @@ class BaseVelocityInterface(LeafSystem):
             output.SetFromVector(np.zeros(k))
             return
         latest = int(np.argmax(np.where(arrived, ring[:, 0], -np.inf)))
+        watchdog = self._config.watchdog
+        # Stale by more than the watchdog (beyond one base period of hold).
+        age = context.get_time() - self._config.delay - ring[latest, 0]
+        if watchdog > 0 and age > watchdog + self._period + 1e-9:
+            output.SetFromVector(np.zeros(k))
+            return
         output.SetFromVector(ring[latest, 1:])

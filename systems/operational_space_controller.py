@@ -56,8 +56,15 @@ none.
 
 ``diagnostics`` holds, in order (:data:`DIAGNOSTICS_NAMES`): the pose error
 [v; ω] (6) in W, the force error e_f (6) in T on the force axes, σ_min of J,
-the condition number of Λ, a saturation flag and a flag that Λ had to be
-pseudo-inverted (exact singularity).
+the condition number of Λ, a saturation flag, a flag that Λ had to be
+pseudo-inverted (exact singularity) and a flag for the safe mode.
+
+**Safe mode.** A NaN or an infinity in the state, the F/T reading or a
+reference, or a law that returns one, puts the tick in safe mode: gravity
+compensation and joint damping, τ = g(q) − A k_s q̇ (k_s =
+``safe_mode_damping``; τ = 0 if the state itself is not finite), within the
+effort limits, δq = 0, the force integral held; ``safe_mode`` = 1 in the
+diagnostics. The next tick with finite inputs runs the law again.
 """
 
 import math
@@ -95,6 +102,7 @@ DIAGNOSTICS_NAMES = (
     "cond_Lambda",
     "saturated",
     "singular",
+    "safe_mode",
 )
 
 #: A named view of a diagnostics vector (or of a logged 16 × N array):
@@ -133,6 +141,15 @@ class OperationalSpaceControllerConfig:
     # The integral only runs while the measured contact force exceeds this
     # [N] (no windup during the approach in free space).
     force_integral_threshold: float = 1.0
+    # After contact was made (0.2 s of at least half the desired force) and
+    # lost (below force_integral_threshold: the pad off the surface's edge),
+    # hold the translational force axes, softly (20 rad/s), at the contact
+    # point (averaged over 0.5 s) moved this far along the desired force [m],
+    # instead of pushing into nothing. Off by default: on a curved surface a
+    # momentary dip of the force would hand the axis to a point that lags
+    # behind (docs/reliability.md).
+    contact_loss_hold: bool = False
+    contact_search_depth: float = 0.003  # [m]
     # Feed-forward of the contact wrench: "measured" (-Ω̄ f_sensor, on the
     # force axes only), "measured_all_axes" (2.13 as printed: -f_sensor
     # unprojected, so that the contact friction on the motion axes is fed
@@ -154,8 +171,12 @@ class OperationalSpaceControllerConfig:
     # Velocity dual (Table 8.1): δx = Ω (V_d - velocity_gain e).
     velocity_gain: float = 10.0  # [1/s]
 
-    # Clip τ to the actuators' effort limits.
+    # Joint damping of the safe mode [1/s] (non-finite inputs).
+    safe_mode_damping: float = 10.0
+    # Clip τ to the actuators' effort limits ...
     apply_effort_limits: bool = True
+    # ... scaled by this (< 1: a weaker robot, e.g. to test saturation).
+    effort_limit_scale: float = 1.0
     # Rank threshold for Λ (see task_space.operational_space_inertia).
     rcond: float = 1e-12
 
@@ -176,10 +197,19 @@ class OperationalSpaceControllerConfig:
             "posture_kp",
             "posture_kd",
             "velocity_gain",
+            "safe_mode_damping",
+            "contact_search_depth",
         ):
             value = getattr(self, name)
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"{prefix}.{name} must be ≥ 0, got {value}")
+        if not (
+            math.isfinite(self.effort_limit_scale) and 0 < self.effort_limit_scale <= 10
+        ):
+            raise ValueError(
+                f"{prefix}.effort_limit_scale must be in (0, 10], got "
+                f"{self.effort_limit_scale}"
+            )
         if not self.period > 0:
             raise ValueError(f"{prefix}.period must be > 0, got {self.period}")
         if len(self.motion_axes) != 6 or any(v not in (0, 1) for v in self.motion_axes):
@@ -263,7 +293,7 @@ class OperationalSpaceController(LeafSystem):
             limits[i] = controller_plant.get_joint_actuator(index).effort_limit()
         self._effort_limit = np.full(nv, np.inf)
         rows, cols = np.nonzero(B)
-        self._effort_limit[rows] = limits[cols]
+        self._effort_limit[rows] = config.effort_limit_scale * limits[cols]
         self._sigma = np.asarray(config.motion_axes, dtype=float)
         self._force_axes = 1.0 - self._sigma
         translational = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
@@ -331,6 +361,8 @@ class OperationalSpaceController(LeafSystem):
         self._dq_index = self.DeclareDiscreteState(nv)
         self._diag_index = self.DeclareDiscreteState(len(DIAGNOSTICS_NAMES))
         self._integral_index = self.DeclareDiscreteState(6)
+        # [the held contact point p_WT; time in solid contact, to 1 s]
+        self._last_contact_index = self.DeclareDiscreteState(4)
 
         self._q_initial_index = self.DeclareDiscreteState(nq + 1)  # [q0, set?]
         self.DeclareStateOutputPort("generalized_force", self._tau_index)
@@ -361,7 +393,61 @@ class OperationalSpaceController(LeafSystem):
         """|τ| limits per generalized velocity [N m, N] (inf: unlimited)."""
         return self._effort_limit.copy()
 
+    def _inputs_finite(self, context) -> bool:
+        """Every input the law reads is finite (the safe mode's test)."""
+        vectors = [
+            self._state_port.Eval(context),
+            self._F_port.Eval(context),
+            self._V_port.Eval(context),
+            self._A_port.Eval(context),
+            self._Fd_port.Eval(context),
+            self._X_port.Eval(context).GetAsMatrix34(),
+        ]
+        for port in (self._tau0_port, self._dq0_port, self._posture_port):
+            if port.HasValue(context):
+                vectors.append(port.Eval(context))
+        return all(np.isfinite(v).all() for v in vectors)
+
     def _update(self, context, discrete_state) -> None:
+        if not self._inputs_finite(context):
+            self._safe_mode(context, discrete_state)
+            return
+        self._control(context, discrete_state)
+        tau = discrete_state.get_value(self._tau_index)
+        dq = discrete_state.get_value(self._dq_index)
+        if not (np.isfinite(tau).all() and np.isfinite(dq).all()):
+            self._safe_mode(context, discrete_state)
+
+    def _safe_mode(self, context, discrete_state) -> None:
+        """Gravity compensation and joint damping (see the module docstring)."""
+        x = self._state_port.Eval(context)
+        tau = np.zeros(self._nv)
+        if np.isfinite(x).all():
+            plant, pc = self._plant, self._plant_context
+            plant.SetPositionsAndVelocities(pc, x)
+            A = ts.mass_matrix(plant, pc)
+            tau = ts.gravity_vector(plant, pc) - A @ (
+                self._config.safe_mode_damping * x[self._nq :]
+            )
+        saturated = 0.0
+        if (
+            self._config.apply_effort_limits
+            and (np.abs(tau) > self._effort_limit).any()
+        ):
+            saturated = 1.0
+        tau = np.minimum(np.maximum(tau, -self._effort_limit), self._effort_limit)
+        discrete_state.set_value(self._tau_index, tau)
+        discrete_state.set_value(self._dq_index, np.zeros(self._nv))
+        if self._k > 0:
+            discrete_state.set_value(self._tau_v_index, np.zeros(self._k))
+            discrete_state.set_value(self._dq_v_index, np.zeros(self._k))
+        diagnostics = discrete_state.get_mutable_value(self._diag_index)
+        diagnostics[:] = 0.0
+        d = Diagnostics(diagnostics)
+        d.saturated = saturated
+        d.safe_mode = 1.0
+
+    def _control(self, context, discrete_state) -> None:
         cfg = self._config
         plant, pc = self._plant, self._plant_context
         sigma, force_axes = self._sigma, self._force_axes
@@ -441,6 +527,38 @@ class OperationalSpaceController(LeafSystem):
         # f*_force = kp e_f + ki ∫e_f - kv V on the force axes (gains masked).
         f_star_force_T = self._force_kp * e_f_T + self._force_ki * I_f
         f_star_force_T -= self._force_kv * (R6.T @ V_WT)
+        # Contact lost after it was made (e.g. the pad ran off the edge): the
+        # translational force axes hold the last contact point, moved
+        # `contact_search_depth` along the desired force (towards where the
+        # surface was), instead of pushing into nothing.
+        # The contact point is taken while the force along the desired one
+        # is at least half of it (solid contact); the hold starts when it
+        # falls below the integral's threshold.
+        last = discrete_state.get_mutable_value(self._last_contact_index)
+        F = F_d_T[:3] * force_axes[:3]
+        norm = math.sqrt(F @ F)
+        n_d = F / norm if norm > 0.0 else np.zeros(3)
+        f_along = float(f_contact_T[:3] @ n_d)
+        if norm > 0.0 and f_along > 0.5 * norm:
+            # A slow average (0.5 s): the pad sinking over an edge in the
+            # tenths of a second before it loses contact does not drag the
+            # held point down with it.
+            if last[3] == 0.0:
+                last[:3] = X_WT.translation()
+            last[:3] += min(cfg.period / 0.5, 1.0) * (X_WT.translation() - last[:3])
+            last[3] = min(last[3] + cfg.period, 1.0)  # time in solid contact
+        elif (
+            cfg.contact_loss_hold
+            and last[3] >= 0.2  # established (not a landing's first bounce)
+            and f_along < cfg.force_integral_threshold
+        ):
+            target = last[:3] + cfg.contact_search_depth * (R_WT @ n_d)
+            e_hold_T = R_WT.T @ (X_WT.translation() - target)
+            V_T = R_WT.T @ V_WT[:3]
+            # A soft spring (20 rad/s, ζ = 1): an edge the pad meets on its
+            # way back lifts it onto the surface instead of stopping it.
+            hold = -400.0 * e_hold_T - 40.0 * V_T
+            f_star_force_T[:3] = np.where(force_axes[:3] > 0, hold, f_star_force_T[:3])
 
         f_star = Omega @ f_star_motion + R6 @ f_star_force_T
         if cfg.force_feedforward == "measured":
@@ -510,6 +628,7 @@ class OperationalSpaceController(LeafSystem):
         d.cond_Lambda = high / low if low > 0.0 else math.inf
         d.saturated = saturated
         d.singular = singular
+        d.safe_mode = 0.0
 
 
 class _NoReduction:

@@ -118,23 +118,24 @@ def test_seed_makes_the_noise_repeatable(tmp_path):
 
 
 def test_a_run_that_drake_stops_keeps_what_ran(tmp_path, monkeypatch):
-    """A controller that starts commanding NaN after 20 ticks: Drake refuses
-    the actuation and stops; the run keeps the first 20 ms, marks itself
+    """A controller that starts commanding NaN after 20 ticks (past its own
+    safe mode, which would catch a NaN of the law): Drake refuses the
+    actuation and stops; the run keeps the first 20 ms, marks itself
     partial, says when and why, and the command exits with 1."""
     import opspace.systems.operational_space_controller as osc
     from opspace.apps import run as run_app
     from opspace.diagrams.scenario import load_scenario
 
-    original, calls = osc.compute_osf, [0]
+    cls = osc.OperationalSpaceController
+    original, calls = cls._update, [0]
 
-    def nan_after_20_ticks(*args, **kwargs):
-        result = original(*args, **kwargs)
+    def nan_after_20_ticks(self, context, discrete_state):
+        original(self, context, discrete_state)
         calls[0] += 1
         if calls[0] > 20:
-            result.tau[:] = np.nan
-        return result
+            discrete_state.set_value(self._tau_index, np.full(self._nv, np.nan))
 
-    monkeypatch.setattr(osc, "compute_osf", nan_after_20_ticks)
+    monkeypatch.setattr(cls, "_update", nan_after_20_ticks)
     scenario = load_scenario("free_motion", "duration: 0.5")
     result = run_app.run(scenario, "nan", tmp_path, record=False, progress=False)
     metrics = json.loads((tmp_path / "metrics.json").read_text())
