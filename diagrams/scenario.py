@@ -9,6 +9,7 @@ Units: SI, angles in degrees where a field says ``_deg``.
 """
 
 import dataclasses
+import math
 import types
 import typing
 from dataclasses import dataclass, field
@@ -155,13 +156,40 @@ class Scenario:
             get_robot(self.robot)
         except KeyError as error:
             raise ScenarioError(f"robot: {error}") from None
+        _check_finite(self, "")
         _positive("duration", self.duration)
-        _positive("replay_fps", self.replay_fps)
-        if not self.plant.time_step > 0:
+        if self.duration > MAX_DURATION:
             raise ScenarioError(
-                f"plant.time_step must be > 0 (a discrete plant), got "
+                f"duration must be ≤ {MAX_DURATION:g} s, got {self.duration:g}"
+            )
+        if not 0 <= self.seed < 2**32:
+            raise ScenarioError(f"seed must be in [0, 2^32), got {self.seed}")
+        _positive("replay_fps", self.replay_fps)
+        if self.replay_fps > 1000:
+            raise ScenarioError(f"replay_fps must be ≤ 1000, got {self.replay_fps:g}")
+        if not 0 < self.plant.time_step <= 0.05:
+            raise ScenarioError(
+                f"plant.time_step must be in (0, 0.05] s (a discrete plant), got "
                 f"{self.plant.time_step}"
             )
+        for name, value, allowed in (
+            ("plant.discrete_contact_approximation",
+             self.plant.discrete_contact_approximation,
+             ("", "tamsi", "sap", "similar", "lagged")),
+            ("plant.contact_model", self.plant.contact_model,
+             ("point", "hydroelastic", "hydroelastic_with_fallback")),
+        ):  # fmt: skip
+            if value not in allowed:
+                raise ScenarioError(
+                    f"{name} must be one of {', '.join(repr(a) for a in allowed)}, "
+                    f"got {value!r}"
+                )
+        for name, period in (
+            ("controller.period", self.controller.period),
+            ("sensor.period", self.sensor.period),
+        ):
+            if not 0 < period <= 0.1:
+                raise ScenarioError(f"{name} must be in (0, 0.1] s, got {period}")
         try:
             self.controller.validate("controller")
             self.sensor.validate("sensor")
@@ -196,6 +224,34 @@ class Scenario:
     def force_steps(self) -> list[tuple[float, list[float]]]:
         """The force reference as (time, wrench) steps over the duration."""
         return self.force.schedule(self.duration)
+
+
+#: The longest run a scenario may ask for [s] (logs stay in memory: about
+#: 0.2 MB per simulated second at 1 kHz, docs/reliability.md).
+MAX_DURATION = 7200.0
+
+
+def _check_finite(node, path: str) -> None:
+    """Every number anywhere in the scenario is finite (NaN and ±inf name
+    their field)."""
+    if isinstance(node, bool):
+        return
+    if isinstance(node, float):
+        if not math.isfinite(node):
+            raise ScenarioError(f"{path} must be finite, got {node}")
+    elif isinstance(node, (list, tuple)):
+        for i, item in enumerate(node):
+            _check_finite(item, f"{path}[{i}]")
+    elif dataclasses.is_dataclass(node):
+        for f in dataclasses.fields(node):
+            child = f"{path}.{f.name}" if path else f.name
+            _check_finite(getattr(node, f.name), child)
+    elif type(node).__module__.startswith("pydrake"):
+        for name in dir(node):  # a Drake config (MultibodyPlantConfig)
+            if not name.startswith("_"):
+                value = getattr(node, name)
+                if isinstance(value, float):
+                    _check_finite(value, f"{path}.{name}")
 
 
 # --------------------------------------------------------------------------

@@ -128,7 +128,7 @@ class Sinusoid:
     def validate(self, prefix: str) -> None:
         _nonnegative(f"{prefix}.start_time", self.start_time)
         _length(f"{prefix}.amplitude", self.amplitude, 3)
-        _nonnegative(f"{prefix}.frequency", self.frequency)
+        _frequency(f"{prefix}.frequency", self.frequency)
 
     def make(self, start: ReferenceStart) -> tr.Sinusoid:
         """The reference, from the robot's initial state."""
@@ -266,7 +266,7 @@ class SineSweep:
         _nonnegative(f"{prefix}.start_time", self.start_time)
         _length(f"{prefix}.velocity", self.velocity, 3)
         _length(f"{prefix}.amplitude", self.amplitude, 3)
-        _nonnegative(f"{prefix}.frequency", self.frequency)
+        _frequency(f"{prefix}.frequency", self.frequency)
         _positive(f"{prefix}.drift_time", self.drift_time)
 
     def make(self, start: ReferenceStart) -> tr.SineSweep:
@@ -593,6 +593,13 @@ def _positive(name: str, value: float) -> None:
 def _nonnegative(name: str, value: float) -> None:
     if not value >= 0:
         raise ScenarioError(f"{name} must be ≥ 0, got {value}")
+
+
+def _frequency(name: str, value: float) -> None:
+    """A reference's frequency: ≥ 0 and at most 100 Hz (the references are
+    sampled by a 1 kHz controller)."""
+    if not 0 <= value <= 100.0:
+        raise ScenarioError(f"{name} must be in [0, 100] Hz, got {value}")
 
 
 def _finite(name: str, value: float) -> None:

@@ -1,0 +1,91 @@
+"""Bad input, one case per kind (issue: reliability): every one is a single
+line on stderr naming the field (or argument) and the value, exit status 2,
+and nothing written."""
+
+import pytest
+
+from opspace.apps import cli
+
+CASES = [
+    # (scenario, --scenario_text or extra arguments, what the line must name)
+    ("free_motion", "duration: .inf", "duration must be finite"),
+    ("free_motion", "duration: 1e9", "duration must be ≤ 7200"),
+    ("free_motion", "duration: -1", "duration must be > 0"),
+    ("free_motion", "seed: -1", "seed must be in [0, 2^32)"),
+    ("free_motion", "seed: 2.5", "'seed'"),
+    ("free_motion", "replay_fps: 0", "replay_fps must be > 0"),
+    ("free_motion", "plant: {time_step: 10}", "plant.time_step"),
+    ("free_motion", "plant: {discrete_contact_approximation: bogus}",
+     "plant.discrete_contact_approximation"),
+    ("free_motion", "controller: {period: 0.5}", "controller.period"),
+    ("free_motion", "controller: {natural_frequency: .nan}",
+     "controller.natural_frequency"),
+    ("free_motion", "controller: {force_kp: -1}", "controller.force_kp must be ≥ 0"),
+    ("free_motion", "controller: {force_kp: abc}", "could not convert string"),
+    ("free_motion", "controller: {motion_axes: [1, 1]}", "controller.motion_axes"),
+    ("free_motion", "controller: {operational_frame: nose}", "unknown frame 'nose'"),
+    ("free_motion", "controller: {natual_frequency: 40}", "natual_frequency"),
+    ("free_motion", "trajectory: !Quintic {duration: 0}", "trajectory.duration"),
+    ("free_motion", "trajectory: !Quintic {displacement: [.nan, 0, 0]}",
+     "trajectory.displacement[0] must be finite"),
+    ("free_motion", "trajectory: !Sinusoid {frequency: 1e9}", "trajectory.frequency"),
+    ("free_motion", "trajectory: !Waypoints {displacements: [[0.1, 0, 0]]}",
+     "trajectory.durations"),
+    ("free_motion", "force: !Steps {steps: []}", "force.steps"),
+    ("free_motion", "sensor: {noise_std: [1, 1, 1]}", "sensor.noise_std"),
+    ("free_motion", "sensor: {cutoff_frequency: -5}", "sensor.cutoff_frequency"),
+    ("free_motion", "initial: {pose: nowhere}", "no pose 'nowhere'"),
+    ("free_motion", "initial: {q: [1, 2]}", "initial.q needs 6 values"),
+    ("free_motion", "robot: r2d2", "unknown robot 'r2d2'"),
+    ("free_motion", "metrics: {settle_time: -1}", "metrics.settle_time"),
+    ("free_motion", "environment: {surfaces: [{size: [0.4, -1, 0.05]}]}",
+     "environment.surfaces[0].size"),
+    ("free_motion", "controller_model: {mass_scale: 0}", "controller_model.mass_scale"),
+    ("free_motion", "faults: {sensor: [{kind: boom}]}", "faults.sensor[0].kind"),
+    ("free_motion", "faults: {link_loss: [{start: 1.0}]}", "faults.link_loss"),
+    ("free_motion", "base: {}", "base.joints"),
+    ("free_motion", "virtual_joints: {joints: []}", "virtual_joints.joints"),
+    ("free_motion", "virtual_joints: {joints: [{frame: link9}]}", "no frame 'link9'"),
+    ("free_motion", "singularity_handler: {singular_frame: weird}",
+     "singularity_handler.singular_frame"),
+    ("free_motion", "", "--scenario_text is empty"),
+    ("no_such_scenario", None, "no scenario 'no_such_scenario'"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("scenario, text, message", CASES)
+def test_bad_scenario_input(tmp_path, capsys, scenario, text, message):
+    out = tmp_path / "out"
+    argv = ["run", scenario, "--no-replay", "--out", str(out)]
+    if text is not None:
+        argv += ["--scenario_text", text]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith("opspace run: error: ")
+    assert message in err[0]
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["run", "free_motion", "--duration", "-2"], "duration must be > 0"),
+        (["run", "free_motion", "--duration", "inf"], "duration must be finite"),
+        (["run", "free_motion", "--seed", "-5"], "seed must be in"),
+        (["run", "free_motion", "--wait"], "--wait keeps the live Meshcat"),
+        (["view", "r2d2"], "unknown robot 'r2d2'"),
+        (["view", "puma560", "--pose", "nowhere"], "no pose 'nowhere'"),
+        (["view", "puma560", "--q", "1", "2"], "6"),
+        (["identify", "r2d2"], "r2d2"),
+    ],
+)
+def test_bad_arguments(tmp_path, capsys, argv, message):
+    out = tmp_path / "out"
+    if argv[0] == "run":
+        argv = argv + ["--no-replay", "--out", str(out)]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert message in err[0]
+    assert not out.exists()
