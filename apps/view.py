@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -77,6 +78,8 @@ def view(
     """Shows ``robot`` at a pose in Meshcat (see the module docstring)."""
     out = sys.stdout if out is None else out
     spec = get_robot(robot)
+    if html is not None:
+        _check_writable(Path(html))
     triad_length = spec.triad_length if triad_length is None else triad_length
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
@@ -173,7 +176,7 @@ def view(
             file=out,
         )
         try:
-            q = sliders.Run(diagram, timeout=wait_timeout)
+            q = _slider_loop(meshcat, diagram, context, plant, sliders, q, wait_timeout)
         except KeyboardInterrupt:
             pass
         meshcat.DeleteAddedControls()
@@ -186,6 +189,43 @@ def view(
         url=meshcat.web_url(),
         html=html_path,
     )
+
+
+STOP_BUTTON = "Stop"
+
+
+def _slider_loop(meshcat, diagram, context, plant, sliders, q, timeout):
+    """Shows the sliders' pose until the Stop button (or Escape), the
+    timeout or Ctrl-C: a Python loop (JointSliders.Run's C++ loop does not
+    see Ctrl-C), polling every 20 ms. Returns the last q shown."""
+    meshcat.AddButton(STOP_BUTTON, "Escape")
+    sliders_context = sliders.GetMyContextFromRoot(context)
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    start = time.monotonic()
+    shown = np.asarray(q, dtype=float).copy()
+    while meshcat.GetButtonClicks(STOP_BUTTON) < 1:
+        if timeout is not None and time.monotonic() - start >= timeout:
+            break
+        values = sliders.get_output_port().Eval(sliders_context)
+        if not np.array_equal(values, shown):
+            shown = np.array(values, dtype=float)
+            plant.SetPositions(plant_context, shown)
+            diagram.ForcedPublish(context)
+        time.sleep(0.02)  # Ctrl-C raises KeyboardInterrupt here
+    return shown
+
+
+def _check_writable(path: Path) -> None:
+    """A file can be written at ``path`` (its folder created), or ValueError
+    naming it: checked before anything is shown."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "a"):
+            pass
+    except OSError as error:
+        raise ValueError(
+            f"--html {path}: cannot write there ({error.strerror})"
+        ) from None
 
 
 def _display(joint, value: float) -> str:

@@ -123,3 +123,59 @@ def test_diagram_writes_the_graphviz_of_the_run(tmp_path, capsys):
         assert box in text, box
     assert main(["diagram", "free_motion", "--out", str(tmp_path / "x.gif")]) == 2
     assert "--out must end in" in capsys.readouterr().err
+
+
+def test_view_follows_its_sliders_and_stops_on_the_button():
+    """A user who moves joint 3's slider, then presses Stop: the loop polls
+    Meshcat on the main thread (Meshcat's own rule), so the user acts there,
+    from inside the button poll."""
+    from pydrake.geometry import Meshcat
+
+    from opspace.apps.view import view
+
+    class User(Meshcat):
+        polls = 0
+
+        def GetButtonClicks(self, name):
+            self.polls += 1
+            if self.polls == 5:
+                self.SetSliderValue("joint3", 2.0)
+            if self.polls == 10:
+                self.SetSliderValue("joint3", 2.1)
+            return 1 if self.polls >= 15 else 0
+
+    result = view("puma560", pose="home", meshcat=User(), wait=True, wait_timeout=30)
+    assert result.q[2] == pytest.approx(2.1, abs=1e-4)
+
+
+def test_view_refuses_an_unwritable_html_before_showing(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    target = blocker / "page.html"  # a file where a folder would be
+    assert main(["view", "puma560", "--no-wait", "--html", str(target)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--html" in err[0] and "cannot write" in err[0]
+
+
+def test_ctrl_c_stops_the_viewer_promptly():
+    import os
+    import signal
+    import subprocess
+    import time
+
+    process = subprocess.Popen(
+        [sys.executable, "-m", "opspace.apps", "view", "puma560"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )  # fmt: skip
+    try:
+        for line in process.stdout:
+            if line.startswith("waiting"):
+                break
+        time.sleep(0.3)
+        sent = time.monotonic()
+        os.kill(process.pid, signal.SIGINT)
+        assert process.wait(timeout=5) == 0
+        assert time.monotonic() - sent < 2.0
+    finally:
+        if process.poll() is None:
+            process.kill()
