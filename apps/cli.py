@@ -62,6 +62,16 @@ def main(argv: list[str] | None = None) -> int:
     except USER_ERRORS as error:
         print(f"opspace {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        # A Ctrl-C outside the simulation (e.g. a second one while a run's
+        # files are written): each file is complete or absent (written
+        # under a temporary name, then renamed), metrics.json last.
+        print(
+            f"opspace {args.command}: interrupted (files written so far are "
+            "complete; metrics.json is written last)",
+            file=sys.stderr,
+        )
+        return 130
 
 
 if __name__ == "__main__":

@@ -247,3 +247,47 @@ def test_ctrl_c_keeps_what_ran_and_exits_130(tmp_path):
     assert len(lengths) == 1  # every log trimmed to the same samples
     assert (out / "tracking_error.png").is_file()
     assert not list(out.glob(".*.tmp"))
+
+
+def test_ctrl_c_while_writing_leaves_no_half_written_file(tmp_path, monkeypatch):
+    """A Ctrl-C that lands while the plots are written (after log.npz):
+    log.npz is complete, no temporary file is left, metrics.json (last) is
+    not there, and the command says so and exits with 130."""
+    from opspace.apps import cli
+    from opspace.apps import run as run_app
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run_app, "write_plots", interrupted)
+    out = tmp_path / "out"
+    code = cli.main(["run", "free_motion", "--duration", "0.3", "--no-replay",
+                     "--out", str(out)])  # fmt: skip
+    assert code == 130
+    assert not (out / "metrics.json").exists()
+    assert not list(out.glob(".*.tmp"))
+    log = np.load(out / "log.npz")  # complete: it loads
+    assert log["state"].shape[1] > 100
+
+
+def test_ctrl_c_in_the_middle_of_writing_a_file_removes_it(tmp_path, monkeypatch):
+    """The same inside one file's write: the temporary file goes, the name
+    never appears."""
+    from opspace.apps import run as run_app
+
+    original = np.savez_compressed
+
+    def interrupted_midway(f, **arrays):
+        f.write(b"PK\x03\x04 half a zip")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(np, "savez_compressed", interrupted_midway)
+    from opspace.diagrams.scenario import load_scenario
+
+    scenario = load_scenario("free_motion", "duration: 0.2")
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        run_app.run(scenario, "x", out, record=False, progress=False)
+    monkeypatch.setattr(np, "savez_compressed", original)
+    assert not (out / "log.npz").exists()
+    assert not list(out.glob(".*"))
