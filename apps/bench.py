@@ -113,7 +113,8 @@ def bench_scenarios(durations: dict) -> dict:
     return out
 
 
-def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False) -> dict:
+def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
+          long: float | None = None) -> dict:  # fmt: skip
     report: dict = {"controller_update": {}}
     for robot, joints in (("puma560", 6), ("puma560_xr4000", 9)):
         osf = bench_osf(robot, count)
@@ -139,6 +140,8 @@ def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False) -> dic
         )
     if sweep:
         report["sweep"] = bench_sweep()
+    if long:
+        report["long_run"] = bench_long(long)
     return report
 
 
@@ -164,6 +167,65 @@ def bench_sweep(points: int = 8, duration: float = 1.0) -> dict:
     out["points"], out["simulated_s_each"] = points, duration
     out["speedup"] = out["1_workers_s"] / out["2_workers_s"]
     return out
+
+
+def long_run_statistics(log: dict, metrics: dict, window: float = 60.0) -> dict:
+    """The normal force's error against its reference in the first and the
+    last ``window`` seconds of contact after the settle time: mean |e|, its
+    standard deviation and max |e| [N]; and whether any sample is NaN."""
+    t = log["derived_t"]
+    f = log["derived_f_true_T"][2]
+    F_d = log["derived_F_desired_T"][2]
+    start = (metrics.get("first_contact_s") or 0.0) + 3.0
+    error = np.abs(f - F_d)
+
+    def stats(mask):
+        e = error[mask]
+        return {"mean_N": float(e.mean()), "std_N": float(e.std()),
+                "max_N": float(e.max()), "samples": int(e.size)}  # fmt: skip
+
+    first = (t >= start) & (t < start + window)
+    last = t >= t[-1] - window
+    out = {"first_minute": stats(first), "last_minute": stats(last)}
+    out["mean_ratio_last_over_first"] = (
+        out["last_minute"]["mean_N"] / out["first_minute"]["mean_N"]
+    )
+    out["any_nan"] = bool(
+        any(np.isnan(v).any() for k, v in log.items() if not k.startswith("derived_"))
+    )
+    return out
+
+
+def bench_long(duration: float = 600.0, log_period: float = 0.01) -> dict:
+    """A long polishing run (canopy_polishing for ``duration`` s, logs every
+    ``log_period`` s) in a child process: its peak RSS (getrusage of the
+    child), its real-time factor and :func:`long_run_statistics`."""
+    import resource
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "long"
+        command = [
+            sys.executable, "-m", "opspace.apps", "run", "canopy_polishing",
+            "--duration", str(duration), "--no-replay", "--out", str(out),
+            "--scenario_text", f"log_period: {log_period}",
+        ]  # fmt: skip
+        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        subprocess.run(command, check=True, capture_output=True)
+        peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        metrics = json.loads((out / "metrics.json").read_text())
+        with np.load(out / "log.npz") as data:
+            log = {k: data[k] for k in data.files}
+    report = {"scenario": "canopy_polishing", "simulated_s": duration,
+              "log_period_s": log_period,
+              "peak_rss_MB": max(peak_kb, before) / 1024.0,
+              "real_time_factor": metrics["real_time_factor"],
+              "contact_lost": metrics.get("contact_lost")}  # fmt: skip
+    report.update(long_run_statistics(log, metrics))
+    return report
 
 
 def bench_cost_map(durations: dict) -> dict:
@@ -208,6 +270,21 @@ def format_report(report: dict) -> str:
             f"{e['simulated_s_each']:.1f} s: {e['1_workers_s']:.1f} s on 1 worker, "
             f"{e['2_workers_s']:.1f} s on 2 (speed-up {e['speedup']:.2f})"
         )
+    if "long_run" in report:
+        e = report["long_run"]
+        a, b = e["first_minute"], e["last_minute"]
+        lines.append(
+            f"long run: {e['scenario']} {e['simulated_s']:g} s (logs every "
+            f"{e['log_period_s']:g} s): peak RSS {e['peak_rss_MB']:.0f} MB, "
+            f"real-time factor {e['real_time_factor']:.2f}, NaN: {e['any_nan']}, "
+            f"contact lost: {e['contact_lost']}"
+        )
+        lines.append(
+            f"  |normal force error| first minute mean {a['mean_N']:.3f} N "
+            f"(std {a['std_N']:.3f}, max {a['max_N']:.2f}), last minute mean "
+            f"{b['mean_N']:.3f} N (std {b['std_N']:.3f}, max {b['max_N']:.2f}); "
+            f"ratio {e['mean_ratio_last_over_first']:.3f}"
+        )
     if "cost_map" in report:
         from opspace.apps.cost_map import format_cost_map
 
@@ -232,11 +309,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--sweep", action="store_true",
         help="also time a sweep of 8 short points on 1 and 2 Dask workers",
     )  # fmt: skip
+    parser.add_argument(
+        "--long", type=float, metavar="SECONDS", default=None,
+        help="also run canopy_polishing this long (e.g. 600) in a child "
+        "process: peak RSS, force statistics of its first and last minute",
+    )  # fmt: skip
 
 
 def main(args: argparse.Namespace) -> int:
     if args.samples < 10:
         raise ValueError(f"--samples must be ≥ 10, got {args.samples}")
-    report = bench(args.samples, scenarios=not args.no_scenarios, sweep=args.sweep)
+    if args.long is not None and not 0 < args.long <= 7200:
+        raise ValueError(f"--long must be in (0, 7200] s, got {args.long}")
+    report = bench(args.samples, scenarios=not args.no_scenarios, sweep=args.sweep,
+                   long=args.long)  # fmt: skip
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0

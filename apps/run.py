@@ -77,7 +77,7 @@ def run(
                        seed=scenario.seed, realtime=realtime)  # fmt: skip
     if bar is not None:
         bar.close()
-    logs = collect_logs(diagram, outcome.simulator)
+    logs = collect_logs(diagram, outcome.simulator, outcome.decimator)
     metrics, series = compute_metrics(
         scenario, diagram.station, logs, outcome.wall_s, outcome.partial,
         outcome.stopped,
@@ -247,6 +247,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+#: Runs longer than this [s] log at AUTO_LOG_PERIOD unless log_period is set.
+LONG_RUN = 600.0
+AUTO_LOG_PERIOD = 0.01
+
+
 def main(args: argparse.Namespace) -> int:
     if args.scenario_text is not None and not args.scenario_text.strip():
         raise ValueError("--scenario_text is empty (give YAML fields or leave it out)")
@@ -258,6 +263,13 @@ def main(args: argparse.Namespace) -> int:
         overrides.append(f"seed: {args.seed}")
     if overrides:
         scenario = apply_overrides(scenario, "\n".join(overrides), "--duration/--seed")
+    if scenario.duration > LONG_RUN and scenario.log_period == 0.0:
+        period = max(AUTO_LOG_PERIOD, scenario.controller.period)
+        scenario = apply_overrides(scenario, f"log_period: {period!r}", "long run")
+        print(
+            f"note     a {scenario.duration:g} s run logs every {period:g} s "
+            "(log_period; memory), not every tick"
+        )
     if args.print_scenario:
         print(yaml_dump_typed(scenario), end="")
         return 0

@@ -109,14 +109,18 @@ def compute_metrics(
     # sensor's state outputs are likewise those computed at t_{k-1}, while a
     # reference's output is its value at t_k. So plant, controller and sensor
     # sample k belong to time t_{k-1}, with reference sample k - 1.
-    n = logs["state"].shape[1] - 1
-    t = logs["state_t"][:n]
-    x = logs["state"][:, 1:]
+    # With logs decimated (``log_period`` a multiple of the control period)
+    # the pairs were made while draining the loggers: no shift here.
+    # (Decimated logs come paired already: see runner._Decimator.)
+    s = 1 if scenario.log_period in (0.0, scenario.controller.period) else 0
+    n = logs["state"].shape[1] - s
+    t = logs["state_t"][:n] if s else logs["X_desired_t"][:n]
+    x = logs["state"][:, s:]
     aligned = {
         "X_desired": logs["X_desired"][:, :n],
         "F_desired": logs["F_desired"][:, :n],
-        "wrench_true": logs["wrench_true"][:, 1:],
-        "wrench_measured": logs["wrench_measured"][:, 1:],
+        "wrench_true": logs["wrench_true"][:, s:],
+        "wrench_measured": logs["wrench_measured"][:, s:],
     }
     context = plant.CreateDefaultContext()
     tool = plant.GetFrameByName(scenario.controller.operational_frame)
@@ -209,7 +213,7 @@ def compute_metrics(
                 )
     if "handler" in logs and scenario.singularity_handler is not None:
         singularities = scenario.singularity_handler.singularities
-        handler = logs["handler"][:, 1:]  # a state-derived output: as the plant's
+        handler = logs["handler"][:, s:]  # a state-derived output: as the plant's
         s_values = handler[0 : 2 * len(singularities) : 2]
         inside = handler[1 : 2 * len(singularities) : 2]
         metrics.update(
@@ -223,7 +227,7 @@ def compute_metrics(
         series["weight"] = handler[2 * len(singularities)]
     if "virtual" in logs and scenario.virtual_joints is not None:
         k = len(scenario.virtual_joints.joints)
-        q_v = logs["virtual"][:k, 1:]
+        q_v = logs["virtual"][:k, s:]
         metrics["virtual_displacement_max"] = float(np.abs(q_v).max())
         series["q_v"] = q_v
     if scenario.virtual_joints is not None or scenario.singularity_handler is not None:

@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.systems.analysis import Simulator
@@ -60,6 +61,7 @@ class RunDiagram:
     loggers: dict  # log name -> VectorLogSink
     visualizer: object | None
     meshcat: Meshcat | None
+    decimation: int = 1  # keep every N-th control tick's samples (log_period)
 
     @property
     def plant(self):
@@ -74,6 +76,7 @@ class Outcome:
     wall_s: float
     partial: bool  # interrupted or stopped early
     stopped: str | None  # when and why Drake stopped the run, or None
+    decimator: object | None = None  # the logs kept, with a log_period
 
 
 def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
@@ -120,7 +123,10 @@ def build_run(scenario: Scenario, meshcat: Meshcat | None = None) -> RunDiagram:
         )
     diagram = builder.Build()
     diagram.set_name(f"opspace_{scenario.robot}")
-    return RunDiagram(diagram, station, stack, loggers, visualizer, meshcat)
+    decimation = 1
+    if scenario.log_period:
+        decimation = int(round(scenario.log_period / scenario.controller.period))
+    return RunDiagram(diagram, station, stack, loggers, visualizer, meshcat, decimation)
 
 
 def _connect_by_name(builder, source, sink) -> None:
@@ -152,10 +158,14 @@ def simulate(
     context = simulator.get_mutable_context()
     run.diagram.SetRandomContext(context, RandomGenerator(seed))
     run.station.set_initial_state(context)
-    if progress is not None:
+    decimator = _Decimator(run) if run.decimation > 1 else None
+    if progress is not None or decimator is not None:
 
         def monitor(root_context):
-            progress(root_context.get_time())
+            if progress is not None:
+                progress(root_context.get_time())
+            if decimator is not None:
+                decimator.maybe_drain(root_context)
             return EventStatus.Succeeded()
 
         simulator.set_monitor(monitor)
@@ -179,12 +189,68 @@ def simulate(
     if run.visualizer is not None:
         run.visualizer.StopRecording()
         run.visualizer.PublishRecording()
-    return Outcome(simulator, wall, partial, stopped)
+    return Outcome(simulator, wall, partial, stopped, decimator)
 
 
-def collect_logs(run: RunDiagram, simulator: Simulator) -> dict:
-    """Every logger's data and sample times (``NAME`` and ``NAME_t``)."""
+#: Logs of outputs that are functions of time (the references), not of
+#: the state computed at the previous tick: their sample k goes with the
+#: state-derived logs' sample k + 1 (see ``run_metrics.compute_metrics``).
+REFERENCE_LOGS = ("X_desired", "F_desired", "V_desired", "base_command")
+
+
+class _Decimator:
+    """Keeps every N-th pair of samples of the loggers (``log_period`` = N
+    control periods), draining the loggers every second of simulated time so
+    that the full-rate samples never pile up: state-derived sample jN + 1
+    with reference sample jN, the pairing compute_metrics expects."""
+
+    def __init__(self, run):
+        self._run = run
+        self._n = run.decimation
+        self._kept = {name: [] for name in run.loggers}
+        self._seen = dict.fromkeys(run.loggers, 0)  # samples drained so far
+        self._next_drain = 1.0
+
+    def maybe_drain(self, context) -> None:
+        if context.get_time() >= self._next_drain:
+            self.drain(context)
+            self._next_drain = context.get_time() + 1.0
+
+    def _select(self, name, data, times):
+        shift = 0 if name in REFERENCE_LOGS else 1
+        index = self._seen[name] + np.arange(times.size)
+        keep = (index - shift) % self._n == 0
+        if shift:
+            keep &= index >= 1
+        return data[:, keep].copy(), times[keep].copy()
+
+    def drain(self, context) -> None:
+        for name, sink in self._run.loggers.items():
+            log = sink.GetMutableLog(sink.GetMyMutableContextFromRoot(context))
+            data, times = log.data(), log.sample_times()
+            self._kept[name].append(self._select(name, data, times))
+            self._seen[name] += times.size
+            log.Clear()
+
+    def logs(self, context) -> dict:
+        self.drain(context)
+        out = {}
+        for name, chunks in self._kept.items():
+            out[name] = np.concatenate([c[0] for c in chunks], axis=1)
+            out[f"{name}_t"] = np.concatenate([c[1] for c in chunks])
+        return out
+
+
+def collect_logs(run: RunDiagram, simulator: Simulator, decimator=None) -> dict:
+    """Every logger's data and sample times (``NAME`` and ``NAME_t``); with
+    a decimator, the samples it kept (already paired: state-derived sample
+    k with reference sample k)."""
     context = simulator.get_context()
+    if decimator is not None:
+        logs = decimator.logs(simulator.get_mutable_context())
+        names = list(run.loggers)
+        n = min(logs[name].shape[1] for name in names)
+        return {k: (v[..., :n]) for k, v in logs.items()}
     found = {name: sink.FindLog(context) for name, sink in run.loggers.items()}
     # An interrupted run can stop between two loggers' publishes: keep the
     # samples every logger has.

@@ -130,6 +130,11 @@ class Scenario:
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
     # Meshcat replay frame rate [Hz].
     replay_fps: float = 30.0
+    # Log period [s]: 0 logs every control tick; a multiple of the control
+    # period decimates (long runs: about 1.7 MB per simulated second at
+    # 1 kHz, a tenth at 10 ms; docs/reliability.md). The per-tick figures
+    # (torque jumps) are then per log sample.
+    log_period: float = 0.0
     # The singularity handler of ch. 5–6 between the references and the
     # controller; absent (null) by default: the plain OSF.
     singularity_handler: SingularityHandlerConfig | None = None
@@ -164,6 +169,14 @@ class Scenario:
             )
         if not 0 <= self.seed < 2**32:
             raise ScenarioError(f"seed must be in [0, 2^32), got {self.seed}")
+        if self.log_period != 0.0:
+            ratio = self.log_period / self.controller.period
+            if not (1.0 <= ratio <= 1000 and abs(ratio - round(ratio)) < 1e-9):
+                raise ScenarioError(
+                    f"log_period must be 0 or a multiple (1 to 1000) of the "
+                    f"control period {self.controller.period:g} s, got "
+                    f"{self.log_period:g}"
+                )
         _positive("replay_fps", self.replay_fps)
         if self.replay_fps > 1000:
             raise ScenarioError(f"replay_fps must be ≤ 1000, got {self.replay_fps:g}")
