@@ -291,3 +291,25 @@ def test_ctrl_c_in_the_middle_of_writing_a_file_removes_it(tmp_path, monkeypatch
     monkeypatch.setattr(np, "savez_compressed", original)
     assert not (out / "log.npz").exists()
     assert not list(out.glob(".*"))
+
+
+def test_decimated_logs_keep_the_figures_and_a_tenth_of_the_samples():
+    """log_period: 0.01 keeps every tenth pair of samples, paired as the
+    full-rate logs are (the state sample after the reference's): the same
+    tracking figures, a tenth of the samples."""
+    from opspace.apps import run as run_app
+    from opspace.diagrams.scenario import load_scenario
+
+    def go(text):
+        scenario = load_scenario("free_motion", text)
+        return run_app.run(scenario, "x", None, record=False, progress=False,
+                           plots_on=False)  # fmt: skip
+
+    full = go("duration: 3.0")
+    tenth = go("{duration: 3.0, log_period: 0.01}")
+    n_full, n_tenth = full.logs["state"].shape[1], tenth.logs["state"].shape[1]
+    assert abs(n_tenth - n_full / 10) <= 2
+    for key in ("position_error_max_m", "orientation_error_max_rad"):
+        assert tenth.metrics[key] == pytest.approx(full.metrics[key], rel=0.02)
+    with pytest.raises(ValueError, match="log_period must be 0 or a multiple"):
+        load_scenario("free_motion", "log_period: 0.0015")

@@ -125,7 +125,7 @@ def test_closed_loop_has_the_configured_natural_frequency():
     builder.Connect(
         dut.GetOutputPort("generalized_force"), plant.get_actuation_input_port()
     )
-    logger = builder.AddSystem(VectorLogSink(16, 0.001))
+    logger = builder.AddSystem(VectorLogSink(len(DIAGNOSTICS_NAMES), 0.001))
     builder.Connect(dut.GetOutputPort("diagnostics"), logger.get_input_port())
     diagram = builder.Build()
     simulator = Simulator(diagram)
