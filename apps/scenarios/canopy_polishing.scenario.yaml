@@ -32,8 +32,10 @@ controller:
   force_ki: 3.0
   force_kv: 20.0
   force_integral_limit: 2.0
-  moment_kp: 100.0
-  moment_ki: 1000.0
+  # doubled in the fourth session: the pad turns to a steeper normal within
+  # the 3 s settle window (second shape: 2.2° instead of 4.0°)
+  moment_kp: 200.0
+  moment_ki: 2000.0
   moment_kv: 50.0
   # The measured wrench fed forward on every axis (2.13 as printed), not
   # only the force axes: it takes the pad's friction off the motion axes
@@ -41,7 +43,11 @@ controller:
   force_feedforward: measured_all_axes
   posture_kp: 10.0
   posture_kd: 5.0
-  posture_weights: [0, 0, 0, 1, 1, 1, 1, 1, 1]
+  # the arm's six joints and the base's heading (base_theta): with the
+  # heading free, the redundancy drifts while the tool polishes in place (a
+  # 10-minute run: the heading turned 1.5 rad in 250 s, the wrist went
+  # straight and the run lost the canopy; docs/reliability.md)
+  posture_weights: [0, 0, 1, 1, 1, 1, 1, 1, 1]
 controller_model:
   diagonal_inertia_joints: [base_x, base_y, base_theta]
 trajectory: !SineSweep {start_time: 1.0, velocity: [0.04, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 50.0}

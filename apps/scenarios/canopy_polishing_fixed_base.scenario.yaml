@@ -13,8 +13,10 @@ controller:
   force_ki: 3.0
   force_kv: 20.0
   force_integral_limit: 2.0
-  moment_kp: 100.0
-  moment_ki: 1000.0
+  # doubled in the fourth session: the pad turns to a steeper normal within
+  # the 3 s settle window (second shape: 2.2° instead of 4.0°)
+  moment_kp: 200.0
+  moment_ki: 2000.0
   moment_kv: 50.0
   force_feedforward: measured_all_axes
 trajectory: !SineSweep {start_time: 1.0, velocity: [0.02, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 10.0}
