@@ -196,32 +196,37 @@ def long_run_statistics(log: dict, metrics: dict, window: float = 60.0) -> dict:
     return out
 
 
-def bench_long(duration: float = 600.0, log_period: float = 0.01) -> dict:
-    """A long polishing run (canopy_polishing for ``duration`` s, logs every
-    ``log_period`` s) in a child process: its peak RSS (getrusage of the
-    child), its real-time factor and :func:`long_run_statistics`."""
+def bench_long(duration: float = 600.0, log_period: float = 0.01,
+               out: str = "runs/bench_long") -> dict:  # fmt: skip
+    """A long polishing run in a child process: canopy_polishing for
+    ``duration`` s with the sweep in place (its drift along the canopy
+    off, so that the first and the last minute polish under the same
+    conditions), logs every ``log_period`` s, outputs in ``out``. Its peak
+    RSS (getrusage of the child), real-time factor and
+    :func:`long_run_statistics`."""
     import resource
+    import shutil
     import subprocess
     import sys
-    import tempfile
     from pathlib import Path
 
-    with tempfile.TemporaryDirectory() as folder:
-        out = Path(folder) / "long"
-        command = [
-            sys.executable, "-m", "opspace.apps", "run", "canopy_polishing",
-            "--duration", str(duration), "--no-replay", "--out", str(out),
-            "--scenario_text", f"log_period: {log_period}",
-        ]  # fmt: skip
-        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        subprocess.run(command, check=True, capture_output=True)
-        peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        metrics = json.loads((out / "metrics.json").read_text())
-        with np.load(out / "log.npz") as data:
-            log = {k: data[k] for k in data.files}
-    report = {"scenario": "canopy_polishing", "simulated_s": duration,
-              "log_period_s": log_period,
-              "peak_rss_MB": max(peak_kb, before) / 1024.0,
+    folder = Path(out)
+    if folder.exists():
+        shutil.rmtree(folder)
+    command = [
+        sys.executable, "-m", "opspace.apps", "run", "canopy_polishing",
+        "--duration", str(duration), "--no-replay", "--out", str(folder),
+        "--scenario_text",
+        f"{{log_period: {log_period}, trajectory: {{velocity: [0.0, 0.0, 0.0]}}}}",
+    ]  # fmt: skip
+    subprocess.run(command, check=True, capture_output=True)
+    peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    metrics = json.loads((folder / "metrics.json").read_text())
+    with np.load(folder / "log.npz") as data:
+        log = {k: data[k] for k in data.files}
+    report = {"scenario": "canopy_polishing (sweep in place)",
+              "simulated_s": duration, "log_period_s": log_period,
+              "out": str(folder), "peak_rss_MB": peak_kb / 1024.0,
               "real_time_factor": metrics["real_time_factor"],
               "contact_lost": metrics.get("contact_lost")}  # fmt: skip
     report.update(long_run_statistics(log, metrics))
