@@ -111,3 +111,28 @@ def test_questionable_runs_warn_on_stderr_and_in_the_metrics(tmp_path, capsys):
     assert len(warnings) == 2
     fine = _run("free_motion", "duration: 1.0").metrics
     assert fine["warnings"] == []
+
+
+def test_long_run_statistics_compare_the_first_and_the_last_minute():
+    from opspace.apps.bench import long_run_statistics
+
+    t = np.arange(0.0, 200.0, 0.01)
+    F_d = np.full(t.size, 10.0)
+    noise = 0.1 * np.sin(37.0 * t)
+    f = F_d + noise * np.where(t > 140.0, 2.0, 1.0)  # twice the error at the end
+
+    def wrench(z):
+        return np.vstack([np.zeros((2, t.size)), z, np.zeros((3, t.size))])
+
+    log = {
+        "derived_t": t,
+        "derived_f_true_T": wrench(f),
+        "derived_F_desired_T": wrench(F_d),
+        "state": np.zeros((2, t.size)),
+    }
+    stats = long_run_statistics(log, {"first_contact_s": 0.5})
+    assert stats["mean_ratio_last_over_first"] == pytest.approx(2.0, rel=0.02)
+    assert stats["first_minute"]["samples"] == 6000
+    assert stats["any_nan"] is False
+    log["state"][0, 5] = np.nan
+    assert long_run_statistics(log, {"first_contact_s": 0.5})["any_nan"] is True
