@@ -37,6 +37,7 @@ import json
 import math
 import os
 import re
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -273,20 +274,37 @@ def sweep(
             )  # fmt: skip
             futures[future] = point
         start, done = time.perf_counter(), total - len(todo)
-        for future in as_completed(futures):
-            point = futures[future]
-            try:
-                point.metrics = future.result()
-                point.status = "done"
-            except Exception as error:  # a failed point must not stop the rest
-                point.status, point.error = "failed", _one_line(error)
-            done += 1
-            stream.write(
-                f"[{done}/{total}] {point.name}: {point.status}"
-                + (f" ({point.error})" if point.error else "")
-                + f"  [{time.perf_counter() - start:.0f} s]\n"
-            )
-            stream.flush()
+        # Ctrl-C: Dask's client swallows SIGINT while it waits, so the wait
+        # polls (every 0.2 s) under a handler of our own that records it.
+        interrupted = []
+        previous = signal.signal(signal.SIGINT, lambda *_: interrupted.append(1))
+        try:
+            pending = as_completed(futures)
+            while not pending.is_empty() and not interrupted:
+                for future in pending.next_batch(block=False):
+                    point = futures[future]
+                    try:
+                        point.metrics = future.result()
+                        point.status = "done"
+                    except Exception as error:  # a failed point: the rest go on
+                        point.status, point.error = "failed", _one_line(error)
+                    done += 1
+                    stream.write(
+                        f"[{done}/{total}] {point.name}: {point.status}"
+                        + (f" ({point.error})" if point.error else "")
+                        + f"  [{time.perf_counter() - start:.0f} s]\n"
+                    )
+                    stream.flush()
+                time.sleep(0.2)
+        finally:
+            signal.signal(signal.SIGINT, previous)
+        if interrupted:
+            client.cancel(list(futures))
+            for point in todo:
+                if point.status not in ("done", "failed"):
+                    point.status = "interrupted"
+            stream.write("sweep: interrupted; the points not finished are "
+                         "marked interrupted and run again next time\n")  # fmt: skip
     finally:
         client.close()
         if cluster is not None:
@@ -414,6 +432,9 @@ def main(args: argparse.Namespace) -> int:
     print((out / "summary.md").read_text(), end="")
     failed = [p for p in points if p.status == "failed"]
     print(f"wrote    {out}/ (summary.csv, summary.json, summary.md, a folder a point)")
+    if any(p.status == "interrupted" for p in points):
+        print("opspace sweep: interrupted", file=sys.stderr)
+        return 130
     if failed:
         print(
             f"opspace sweep: {len(failed)} of {len(points)} points failed",

@@ -192,3 +192,37 @@ def test_a_point_whose_worker_dies_is_run_again(tmp_path):
     assert [p.status for p in result] == ["done", "done"]
     assert (out / result[1].name / "died_once").is_file()
     assert (out / result[1].name / "metrics.json").is_file()
+
+
+def test_ctrl_c_stops_a_sweep_and_marks_its_points(tmp_path):
+    """SIGINT while the points run: the sweep stops within seconds (Dask's
+    client would swallow it), writes its summary with the unfinished points
+    marked interrupted, and exits 130."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "sweep"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "opspace.apps", "sweep", "free_motion",
+         "--set", "controller.natural_frequency=30,35,40,45",
+         "--scenario_text", "duration: 30", "--workers", "2", "--no-replay",
+         "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not list(out.glob("p00*")):
+            time.sleep(0.5)
+        time.sleep(4.0)  # the workers are running their points
+        sent = time.monotonic()
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+        assert process.returncode == 130, stderr
+        assert time.monotonic() - sent < 30
+        rows = json.loads((out / "summary.json").read_text())
+        assert {r["status"] for r in rows} == {"interrupted"}
+    finally:
+        if process.poll() is None:
+            process.kill()
