@@ -19,6 +19,11 @@ import yaml
 from pydrake.common.yaml import yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 
+from opspace.diagrams.scenario_faults import (  # noqa: F401 (re-exported)
+    FaultsConfig,
+    FaultWindow,
+    SensorFault,
+)
 from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     BASE_JOINTS,
     BaseConfig,
@@ -26,8 +31,6 @@ from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     CanopyConfig,
     Ellipse,
     EnvironmentConfig,
-    FaultsConfig,
-    FaultWindow,
     ForceReferenceConfig,
     ForceStep,
     Hold,
@@ -36,7 +39,6 @@ from opspace.diagrams.scenario_parts import (  # noqa: F401 (re-exported)
     QuinticToPose,
     ReferenceStart,
     ScenarioError,
-    SensorFault,
     SineSweep,
     Sinusoid,
     Square,

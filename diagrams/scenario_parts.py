@@ -46,6 +46,16 @@ class ReferenceStart:
             raise ScenarioError(f"{field_name} needs {n} values, got {len(values)}")
         return pose_to_q(self.plant, values)
 
+    def tool_pose_at(self, values, field_name: str) -> RigidTransform:
+        """The operational frame's pose at the configuration ``values``
+        (as :meth:`configuration` reads them)."""
+        q = self.configuration(values, field_name)
+        context = self.plant.CreateDefaultContext()
+        self.plant.SetPositions(context, q)
+        return self.plant.GetFrameByName(self.operational_frame).CalcPoseInWorld(
+            context
+        )
+
 
 @dataclass
 class Hold:
@@ -184,11 +194,7 @@ class QuinticToPose:
 
     def make(self, start: ReferenceStart) -> tr.QuinticPointToPoint:
         """The reference, from the robot's initial state."""
-        q_goal = start.configuration(self.q_goal, "trajectory.q_goal")
-        context = start.plant.CreateDefaultContext()
-        start.plant.SetPositions(context, q_goal)
-        frame = start.plant.GetFrameByName(start.operational_frame)
-        X_goal = frame.CalcPoseInWorld(context)
+        X_goal = start.tool_pose_at(self.q_goal, "trajectory.q_goal")
         return tr.QuinticPointToPoint(
             start.X_WT0, X_goal, self.duration, self.start_time
         )
@@ -241,12 +247,10 @@ class Waypoints:
                 RigidTransform(R0, p0 + np.asarray(d)) for d in self.displacements
             ]
         else:
-            context = start.plant.CreateDefaultContext()
-            frame = start.plant.GetFrameByName(start.operational_frame)
-            for i, values in enumerate(self.q_goals):
-                q = start.configuration(values, f"trajectory.q_goals[{i}]")
-                start.plant.SetPositions(context, q)
-                poses.append(frame.CalcPoseInWorld(context))
+            poses += [
+                start.tool_pose_at(values, f"trajectory.q_goals[{i}]")
+                for i, values in enumerate(self.q_goals)
+            ]
         return tr.Waypoints(poses, self.durations, self.start_time, self.dwell)
 
 
@@ -502,62 +506,6 @@ class VelocityServoConfig:
             raise ScenarioError(
                 f"{prefix}.damping must be in (0, 1e7], got {self.damping}"
             )
-
-
-@dataclass
-class FaultWindow:
-    """A time window [start, start + duration) [s]."""
-
-    start: float = 0.0
-    duration: float = 0.05
-
-    def validate(self, prefix: str) -> None:
-        _nonnegative(f"{prefix}.start", self.start)
-        _positive(f"{prefix}.duration", self.duration)
-
-
-@dataclass
-class SensorFault:
-    """A fault of the F/T reading: "nan" or "stale" (dropouts) or "spike"
-    (the reading plus `wrench`) inside its window."""
-
-    kind: str = "nan"
-    start: float = 0.0  # [s]
-    duration: float = 0.05  # [s]
-    wrench: list[float] = field(default_factory=lambda: [0.0] * 6)  # [N, N m] in S
-
-    def validate(self, prefix: str) -> None:
-        if self.kind not in ("nan", "stale", "spike"):
-            raise ScenarioError(
-                f"{prefix}.kind must be nan, stale or spike, got {self.kind!r}"
-            )
-        _nonnegative(f"{prefix}.start", self.start)
-        _positive(f"{prefix}.duration", self.duration)
-        _length(f"{prefix}.wrench", self.wrench, 6)
-        for value in self.wrench:
-            _finite(f"{prefix}.wrench", value)
-
-
-@dataclass
-class FaultsConfig:
-    """Injected faults, for reliability tests (docs/reliability.md)."""
-
-    # Faults of the F/T sensor's reading.
-    sensor: list[SensorFault] = field(default_factory=list)
-    # Windows in which no packet of the base's link arrives (a velocity-
-    # controlled base; its watchdog, base.link.watchdog, stops the base).
-    link_loss: list[FaultWindow] = field(default_factory=list)
-    # Windows in which the motion reference reads NaN.
-    reference_nan: list[FaultWindow] = field(default_factory=list)
-
-    def validate(self, prefix: str) -> None:
-        for name in ("sensor", "link_loss", "reference_nan"):
-            for i, item in enumerate(getattr(self, name)):
-                item.validate(f"{prefix}.{name}[{i}]")
-
-    @property
-    def empty(self) -> bool:
-        return not (self.sensor or self.link_loss or self.reference_nan)
 
 
 @dataclass
