@@ -164,15 +164,24 @@ def force_figures(
     return out
 
 
+def tool_normal_angles_deg(R_WT, normals_W) -> np.ndarray:
+    """Angle between the tool's z axis and the inward surface normal (-n) at
+    every sample [deg]."""
+    return np.array(
+        [
+            np.degrees(np.arccos(np.clip(-(R[:, 2] @ n), -1.0, 1.0)))
+            for R, n in zip(R_WT, normals_W, strict=True)
+        ]
+    )
+
+
 def tool_normal_angle_max_deg(R_WT, normals_W, in_contact) -> float | None:
     """Largest angle between the tool's z axis and the inward surface normal
     (-n) while in contact [deg]."""
-    angles = [
-        np.degrees(np.arccos(np.clip(-(R[:, 2] @ n), -1.0, 1.0)))
-        for R, n, c in zip(R_WT, normals_W, in_contact, strict=True)
-        if c
-    ]
-    return float(max(angles)) if angles else None
+    in_contact = np.asarray(in_contact, dtype=bool)
+    if not in_contact.any():
+        return None
+    return float(tool_normal_angles_deg(R_WT, normals_W)[in_contact].max())
 
 
 def handler_figures(t, s, thresholds, inside, e_p_T, e_o_T, window=0.05) -> dict:

@@ -33,6 +33,7 @@ from scipy.linalg import block_diag
 from scipy.linalg.lapack import dposv as _dposv
 
 from opspace.analysis.task_space import (
+    SingularTaskError,
     inertia_and_spectrum,
     rotation_to_6d,
 )
@@ -83,11 +84,18 @@ class TaskReduction:
             the reduced and the full law, w τ_reduced + (1 − w) τ_full (a
             band outside the singular region, where J still has full rank;
             see ``opspace.analysis.singularity_handling.blend_weight``).
+        full_null_space: project the null-space torque τ0 (and δq0) with the
+            *full* task's N instead of the reduced one's, so that the posture
+            does not drive the dropped direction. Only meaningful when the
+            full task keeps its rank (a redundant robot whose arm alone is
+            singular: the PUMA's straight wrist on the XR4000); if Λ of the
+            full task does not exist, the reduced N is used.
     """
 
     R_SW: np.ndarray
     keep: np.ndarray
     weight: float = 1.0
+    full_null_space: bool = False
 
     def __post_init__(self):
         R = np.asarray(self.R_SW, dtype=float)
@@ -208,8 +216,13 @@ def compute_osf(
         if reduction.weight <= 0.0:
             return full
         reduced = compute_osf(
-            *args, reduction=TaskReduction(reduction.R_SW, reduction.keep), **options
-        )
+            *args,
+            reduction=TaskReduction(
+                reduction.R_SW, reduction.keep,
+                full_null_space=reduction.full_null_space,
+            ),
+            **options,
+        )  # fmt: skip
         w = reduction.weight
         for name in ("tau", "tau_virtual", "dq", "dq_virtual"):
             setattr(
@@ -222,6 +235,7 @@ def compute_osf(
     m = J.shape[0]
     dx = np.zeros(m) if dx is None else np.asarray(dx, dtype=float)
     dq0 = np.zeros(n) if dq0 is None else np.asarray(dq0, dtype=float)
+    J_full = J
     if reduction is not None:
         P = reduction.P
         J, Jdot_v, f_star, f_feedforward, dx = (
@@ -256,6 +270,19 @@ def compute_osf(
     bg = b + g
     tau_all = J.T @ (f - Jbar.T @ (tau0 + bg)) + tau0 + bg
     dq_all = Jbar @ (dx - J @ dq0) + dq0
+    if reduction is not None and reduction.full_null_space and virtual is None:
+        # N_fullᵀ τ0 in place of N_redᵀ τ0 (and N_full δq0 for N_red δq0):
+        # the full task's null space lies inside the reduced one's, so the
+        # posture then moves neither the kept rows nor the dropped one.
+        try:
+            A_inv_JfT = _solve_spd(A, J_full.T)
+            Lambda_f, _ = inertia_and_spectrum(J_full, A_inv_JfT, rcond=rcond)
+        except SingularTaskError:
+            pass
+        else:
+            Jbar_f = A_inv_JfT @ Lambda_f
+            tau_all += J.T @ (Jbar.T @ tau0) - J_full.T @ (Jbar_f.T @ tau0)
+            dq_all += Jbar @ (J @ dq0) - Jbar_f @ (J_full @ dq0)
     return OsfResult(
         tau=tau_all[:n],
         tau_virtual=tau_all[n:],

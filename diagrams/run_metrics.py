@@ -204,6 +204,8 @@ def compute_metrics(
             metrics["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
                 R_WT, normals, in_contact
             )
+            series["normal_angle_deg"] = mx.tool_normal_angles_deg(R_WT, normals)
+            series["in_contact"] = in_contact
             if station.canopy is not None and in_contact.any():
                 # after first contact has settled (the pad turns to the surface)
                 first = t[np.argmax(in_contact)]

@@ -399,8 +399,21 @@ class OperationalSpaceController(LeafSystem):
         )
         f_c = f_contact_T[:3]
         in_contact = f_c @ f_c > cfg.force_integral_threshold**2
+        reduction = self._task_rows
+        if self._reduction_port.HasValue(context):
+            value = self._reduction_port.Eval(context)
+            if isinstance(value, TaskReduction):
+                reduction = value
         if in_contact and not saturated_before:  # conditional integration
-            I_f += cfg.period * e_f_T
+            e_int = e_f_T
+            if reduction is not None and reduction is not self._task_rows:
+                # No integration along a direction the law has dropped (a
+                # singular region, ch. 5): its error is not controlled there,
+                # and an integral wound up meanwhile would kick the exit.
+                D_T = reduction.R_SW[~reduction.keep] @ R6  # dropped rows, in T
+                e_int = e_f_T - reduction.weight * (D_T.T @ (D_T @ e_f_T))
+                e_int = force_axes * e_int
+            I_f += cfg.period * e_int
             np.minimum(I_f, self._integral_limit, out=I_f)
             np.maximum(I_f, -self._integral_limit, out=I_f)
         # f*_force = kp e_f + ki ∫e_f - kv V on the force axes (gains masked).
@@ -472,11 +485,6 @@ class OperationalSpaceController(LeafSystem):
             dq0 += self._dq0_port.Eval(context)
         dx = Omega @ (V_d - cfg.velocity_gain * e)
 
-        reduction = self._task_rows
-        if self._reduction_port.HasValue(context):
-            value = self._reduction_port.Eval(context)
-            if isinstance(value, TaskReduction):
-                reduction = value
         args = (J, Jdot_v, A, b, g, f_star, f_ff, tau0, dx, dq0)
         options = dict(reduction=reduction, virtual=virtual, rcond=cfg.rcond)
         singular = 0.0

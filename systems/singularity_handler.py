@@ -168,6 +168,11 @@ class SingularityHandlerConfig:
     blend: float = 0.0
     # Joint damping k_d inside a region (§6.4) [1/s].
     damping: float = 0.0
+    # The null space the controller projects its posture torque with while a
+    # row is dropped: "reduced" (the reduced task's, ch. 5) or "full" (the
+    # full task's, for a redundant robot whose full task keeps its rank: the
+    # posture then leaves the dropped direction alone; see TaskReduction).
+    posture_null_space: str = "reduced"
     # Type 2: how far ahead the desired motion is read when the desired
     # twist is (near) zero [s] (a start from rest sees where the reference
     # is going).
@@ -185,6 +190,11 @@ class SingularityHandlerConfig:
             raise ValueError(f"{prefix}.singularities: names repeat ({names})")
         for i, s in enumerate(self.singularities):
             s.validate(f"{prefix}.singularities[{i}]")
+        if self.posture_null_space not in ("reduced", "full"):
+            raise ValueError(
+                f"{prefix}.posture_null_space must be reduced or full, got "
+                f"{self.posture_null_space!r}"
+            )
         if self.singular_frame not in ("predefined", "svd"):
             raise ValueError(
                 f"{prefix}.singular_frame must be predefined or svd, got "
@@ -415,7 +425,10 @@ class SingularityHandler(LeafSystem):
                     [self._R_WS(i) for i in active],
                     [_row_in_frame(cfg.singularities[i].lost_row) for i in active],
                 )
-            reduction = replace(reduction, weight=weight)
+            reduction = replace(
+                reduction, weight=weight,
+                full_null_space=cfg.posture_null_space == "full",
+            )  # fmt: skip
 
         grad = np.zeros(self._nv)
         in_any = any(inside)

@@ -347,3 +347,36 @@ def test_outputs_equal_a_naive_evaluation_of_the_law(robot):
     np.testing.assert_allclose(dq, dq_ref, rtol=1e-8, atol=1e-10)
     np.testing.assert_allclose(diag[:6], e_ref, atol=1e-12)
     np.testing.assert_allclose(diag[6:12], e_f_ref, atol=1e-10)
+
+
+def test_force_integral_does_not_wind_up_along_a_dropped_row():
+    """In a singular region the handler drops a row; the moment error along
+    it is then not controlled, and its integral must not run (it would kick
+    the exit). Moment-controlled x and y of T, an error on both: with the
+    tool's ω_x row dropped only the y integral grows, by h e per tick."""
+    plant = make_robot_plant("puma560")
+    config = OperationalSpaceControllerConfig(
+        motion_axes=[1, 1, 0, 0, 0, 1], force_feedforward="none"
+    )
+    dut = OperationalSpaceController(plant, config)
+    q = get_robot("puma560").pose(plant, "press")
+    X = _tool_pose(plant, q)
+    x = np.concatenate([q, np.zeros(6)])
+    # in contact (10 N along z_T) and 0.2 / 0.3 N m short of the desired
+    # moments about x_T, y_T; the sensor reads -f_contact
+    F_meas = [0, 0, -10, 0, 0, 0]
+    F_d = [0, 0, 10, 0.2, 0.3, 0]
+    R_TW = ts.rotation_to_6d(X.rotation().matrix().T)
+    integral = dut._integral_index
+    for drop, expected in ((None, [0.2, 0.3]), ([1, 1, 1, 0, 1, 1], [0.0, 0.3])):
+        context = dut.CreateDefaultContext()
+        _fix_inputs(dut, context, x, X, F_d=F_d, F_meas=F_meas)
+        if drop is not None:
+            dut.GetInputPort("task_reduction").FixValue(
+                context, TaskReduction(R_SW=R_TW, keep=drop)
+            )
+        for _ in range(10):
+            _step(dut, context)
+        I_f = context.get_discrete_state(integral).value()
+        np.testing.assert_allclose(I_f[3:5], 10 * config.period * np.array(expected),
+                                   atol=1e-12)  # fmt: skip

@@ -1,5 +1,7 @@
 """SingularityHandler and the handling functions of ch. 5-6."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform
@@ -239,3 +241,40 @@ def test_unknown_factor_names_the_field(plant):
 
     with pytest.raises(ValueError, match=r"singularities\[0\]\.factor: 's9'"):
         _handler(plant, singularities=[SingularityConfig(factor="s9")])
+
+
+def test_full_null_space_keeps_the_posture_out_of_the_dropped_direction():
+    """TaskReduction(full_null_space=True) on the PUMA on the XR4000 near the
+    arm's straight wrist (the 9-joint task keeps its rank there): the posture
+    torque's share of τ accelerates none of the six task directions, the
+    dropped one included (J A⁻¹ N_fullᵀ τ0 = 0); with the reduced task's N
+    it accelerates the dropped one only (the drift it removes)."""
+    plant = make_robot_plant("puma560_xr4000")
+    pc = plant.CreateDefaultContext()
+    q = np.radians([0, 0, 0, 0, -25, 169, 20, 2, 10])
+    q[:2] = [0.1, -0.2]  # the base's x, y [m]
+    plant.SetPositions(pc, q)
+    tool = plant.GetFrameByName("tool")
+    J = ts.jacobian(plant, pc, tool)
+    A, g = ts.mass_matrix(plant, pc), ts.gravity_vector(plant, pc)
+    R_W4 = plant.GetFrameByName("link4").CalcPoseInWorld(pc).rotation().matrix()
+    reduction = sh.predefined_reduction([R_W4], ["wx"])
+    tau0 = np.random.default_rng(3).normal(scale=5.0, size=9)
+    zeros6, zeros9 = np.zeros(6), np.zeros(9)
+
+    def posture_share(full: bool) -> np.ndarray:
+        r = replace(reduction, full_null_space=full)
+        def tau(t0):
+            return compute_osf(J, zeros6, A, zeros9, g, zeros6, zeros6, t0,
+                               reduction=r).tau  # fmt: skip
+        return tau(tau0) - tau(zeros9)
+
+    # task accelerations in the singular frame {4}: rows [v; ω] of R_4W J
+    P = reduction.R_SW
+    acc_full = P @ J @ np.linalg.solve(A, posture_share(True))
+    acc_reduced = P @ J @ np.linalg.solve(A, posture_share(False))
+    scale = np.linalg.norm(J @ np.linalg.solve(A, tau0))
+    np.testing.assert_allclose(acc_full, 0.0, atol=1e-9 * scale)
+    kept = reduction.keep
+    np.testing.assert_allclose(acc_reduced[kept], 0.0, atol=1e-9 * scale)
+    assert abs(acc_reduced[~kept][0]) > 1e-3 * scale  # the drift it removes
