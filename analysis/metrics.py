@@ -179,9 +179,9 @@ def tool_normal_angle_max_deg(R_WT, normals_W, in_contact) -> float | None:
     """Largest angle between the tool's z axis and the inward surface normal
     (-n) while in contact [deg]."""
     in_contact = np.asarray(in_contact, dtype=bool)
-    if not in_contact.any():
-        return None
-    return float(tool_normal_angles_deg(R_WT, normals_W)[in_contact].max())
+    angles = tool_normal_angles_deg(R_WT, normals_W)[in_contact]
+    angles = angles[np.isfinite(angles)]  # (no normal off the canopy's footprint)
+    return float(angles.max()) if angles.size else None
 
 
 def handler_figures(t, s, thresholds, inside, e_p_T, e_o_T, window=0.05) -> dict:

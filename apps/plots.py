@@ -164,6 +164,21 @@ def plot_det_J(out: Path, t, det, title, *, arm_only: bool = True) -> Path:
     return _save(fig, out / ("det_J_arm.png" if arm_only else "det_J.png"))
 
 
+def plot_normal_angle(out: Path, t, angle_deg, in_contact, limit_deg, title) -> Path:
+    """The angle between the tool axis and the surface normal while the pad
+    touches (the canopy's 3° criterion dashed)."""
+    fig, ax = plt.subplots(figsize=(8, 3))
+    shown = np.where(np.asarray(in_contact, bool), angle_deg, np.nan)
+    ax.plot(t, shown, lw=1.0)
+    ax.axhline(limit_deg, color="r", lw=0.8, ls="--", label=f"{limit_deg:g}°")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("tool axis off the normal [deg]")
+    ax.set_title(f"{title}: tool axis against the surface normal (in contact)")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(True, alpha=0.3)
+    return _save(fig, out / "normal_angle.png")
+
+
 def plot_virtual(out: Path, t, q_v, names, kinds, title) -> Path:
     """The virtual joints' simulated displacements (ch. 7): prismatic in mm,
     revolute in mrad."""

@@ -171,6 +171,9 @@ def write_plots(scenario, diagram: RunDiagram, name, out_dir, logs, series) -> N
         f_normal = series["f_true_T"][2]
         touching = f_normal > scenario.metrics.contact_threshold
         plots.plot_canopy(out_dir, canopy, series["p_WT"], f_normal, touching, name)
+        if "normal_angle_deg" in series:
+            plots.plot_normal_angle(out_dir, t, series["normal_angle_deg"],
+                                    series["in_contact"], 3.0, name)  # fmt: skip
     if "det_J_arm" in series:
         plots.plot_det_J(out_dir, t, series["det_J_arm"], name)
     if "det_J" in series and np.isfinite(series["det_J"]).any():
