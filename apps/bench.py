@@ -136,7 +136,7 @@ def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
             {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_polishing": 4.0}
         )
         report["cost_map"] = bench_cost_map(
-            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_polishing": 2.0}
+            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_polishing": 4.0}
         )
     if sweep:
         report["sweep"] = bench_sweep()

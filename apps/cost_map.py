@@ -15,11 +15,11 @@ without contact (``opspace bench`` prints it).
   the framework's event dispatch) is the wall time minus the Python systems.
 * **The plant alone**: the scenario's plant and scene (no Python system at
   all) stepped under a constant actuation, once free (gravity compensation
-  of the initial pose) and once pressing the pad on the scenario's surface
-  (gravity compensation plus Jᵀ of 20 N down), so that the contact solver's
-  share is visible; the share of that run spent in contact is reported
-  with it (on the canopy the open-loop press does not hold contact all the
-  time).
+  of the initial pose) and once in contact: from the state the run ended
+  in, under the torques that reached the plant then, reset to that state
+  every 10 ms (an open-loop press drifts off a curved surface within a
+  second), so that the contact solver's share is visible; the share of
+  those chunks that ended in contact is reported with it.
 """
 
 from __future__ import annotations
@@ -107,47 +107,44 @@ class _Timers:
         return timed
 
 
-_PRESS_CONTACT: dict = {}  # the share of the pressed run spent in contact
-
-
-def _plant_only_ms(scenario: Scenario, duration: float, press: bool) -> float:
-    """Wall milliseconds per simulated millisecond of the scenario's plant
-    and scene alone under a constant actuation (see the module docstring)."""
+def _plant_alone(scenario: Scenario):
+    """The scenario's plant and scene with a constant actuation source:
+    (diagram, plant, source)."""
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(scenario.plant, builder)
     add_robot(plant, scenario.robot)
-    q0, X_WT0 = initial_tool_pose(scenario)
+    _, X_WT0 = initial_tool_pose(scenario)
     add_surfaces(scenario, plant, X_WT0.translation())
     add_canopy(scenario, plant, X_WT0.translation())
     plant.Finalize()
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, q0)
-    tau = ts.gravity_vector(plant, context)
-    if press:
-        tool = plant.GetFrameByName(scenario.controller.operational_frame)
-        J = ts.jacobian(plant, context, tool)
-        tau = tau + J.T @ np.array([0.0, 0.0, -20.0, 0.0, 0.0, 0.0])
-    source = builder.AddSystem(ConstantVectorSource(tau))
+    source = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
     builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
-    diagram = builder.Build()
+    return builder.Build(), plant, source
+
+
+def _plant_only_us(scenario: Scenario, x0, tau, chunks: int, chunk_s: float):
+    """Wall µs per simulated ms of the plant alone from state ``x0`` under
+    the constant actuation ``tau``, reset to ``x0`` every ``chunk_s``; and
+    the share of the chunks that ended in contact."""
+    diagram, plant, source = _plant_alone(scenario)
     simulator = Simulator(diagram)
     root = simulator.get_mutable_context()
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(root), q0)
+    source.get_mutable_source_value(source.GetMyMutableContextFromRoot(root)
+                                    ).SetFromVector(tau)  # fmt: skip
+    plant_context = plant.GetMyMutableContextFromRoot(root)
     simulator.Initialize()
-    plant_context = plant.GetMyContextFromRoot(root)
     wall, touching = 0.0, 0
-    chunks = 20
-    for k in range(1, chunks + 1):
+    for _ in range(chunks):
+        plant.SetPositionsAndVelocities(plant_context, x0)
+        t0 = root.get_time()
         start = time.perf_counter()
-        simulator.AdvanceTo(duration * k / chunks)
+        simulator.AdvanceTo(t0 + chunk_s)
         wall += time.perf_counter() - start
         contacts = plant.get_contact_results_output_port().Eval(plant_context)
         touching += bool(
             contacts.num_hydroelastic_contacts() + contacts.num_point_pair_contacts()
         )
-    if press:
-        _PRESS_CONTACT[scenario.robot] = touching / chunks
-    return 1e3 * wall / (1e3 * duration)
+    return 1e6 * wall / (1e3 * chunks * chunk_s), touching / chunks
 
 
 def cost_map(scenario: Scenario, duration: float) -> dict:
@@ -164,19 +161,29 @@ def cost_map(scenario: Scenario, duration: float) -> dict:
     }
     total = 1e6 * outcome.wall_s / simulated_ms
     python = sum(per_ms.values())
+    station = run.station
+    root = outcome.simulator.get_context()
+    plant_context = station.plant.GetMyContextFromRoot(root)
+    x_end = station.plant.GetPositionsAndVelocities(plant_context)
+    tau_end = station.plant.get_actuation_input_port().Eval(plant_context)
+    # free: the initial configuration at rest, holding it against gravity
+    probe = station.plant.CreateDefaultContext()
+    station.plant.SetPositions(probe, station.q0)
+    x_free = station.plant.GetPositionsAndVelocities(probe)
+    tau_free = ts.gravity_vector(station.plant, probe)
+    free_us, _ = _plant_only_us(scenario, x_free, tau_free, chunks=10, chunk_s=0.01)
     report = {
         "simulated_s": simulated_ms / 1e3,
         "total_us_per_ms": total,
         "leaf_systems_us_per_ms": per_ms,
         "calls_per_ms": {name: timers.calls[name] / simulated_ms for name in per_ms},
         "rest_us_per_ms": total - python,
-        "plant_alone_free_us_per_ms": 1e3 * _plant_only_ms(scenario, duration, False),
+        "plant_alone_free_us_per_ms": free_us,
     }
     if scenario.environment.surfaces or scenario.environment.canopy:
-        report["plant_alone_in_contact_us_per_ms"] = 1e3 * _plant_only_ms(
-            scenario, duration, True
-        )
-        report["plant_alone_contact_share"] = _PRESS_CONTACT[scenario.robot]
+        contact_us, share = _plant_only_us(scenario, x_end, tau_end, 10, 0.01)
+        report["plant_alone_in_contact_us_per_ms"] = contact_us
+        report["plant_alone_contact_share"] = share
     return report
 
 
@@ -205,7 +212,7 @@ def format_cost_map(name: str, report: dict) -> list[str]:
         lines.append(
             "    plant alone, pressed         "
             f"{report['plant_alone_in_contact_us_per_ms']:8.1f} µs/ms "
-            f"(in contact {100 * report['plant_alone_contact_share']:.0f} % "
-            "of the time)"
+            f"(from the run's last state, in contact at "
+            f"{100 * report['plant_alone_contact_share']:.0f} % of the checks)"
         )
     return lines

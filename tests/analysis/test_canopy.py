@@ -69,3 +69,23 @@ def test_the_station_puts_the_canopy_under_the_tool():
     inspector = station.scene_graph.model_inspector()
     names = [inspector.GetName(g) for g in inspector.GetAllGeometryIds()]
     assert "canopy" in names
+
+
+def test_tool_normal_angles_against_a_direct_computation():
+    """The angle between the tool's z and the inward normal, per sample and
+    its maximum over the contact samples; a sample with no normal (off the
+    canopy's footprint: NaN) is left out, not propagated."""
+    from pydrake.math import RotationMatrix
+
+    from opspace.analysis import metrics as mx
+
+    tilts = np.radians([0.0, 2.0, 5.0, 30.0])
+    R_WT = [RotationMatrix.MakeXRotation(np.pi + a).matrix() for a in tilts]
+    up = np.array([0.0, 0.0, 1.0])  # outward normal of a floor; tool z points down
+    normals = [up, up, up, np.full(3, np.nan)]
+    angles = mx.tool_normal_angles_deg(R_WT, normals)
+    np.testing.assert_allclose(angles[:3], [0.0, 2.0, 5.0], atol=1e-9)
+    assert np.isnan(angles[3])
+    largest = mx.tool_normal_angle_max_deg(R_WT, normals, [1, 1, 0, 1])
+    assert largest == pytest.approx(2.0)
+    assert mx.tool_normal_angle_max_deg(R_WT, normals, [0, 0, 0, 1]) is None

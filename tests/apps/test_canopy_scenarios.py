@@ -44,7 +44,7 @@ def test_wrist_crossing_holds_the_canopy_with_the_handler_and_not_without():
     results = {}
     for label, text in (("handler", ""), ("plain", ", singularity_handler: null")):
         scenario = apply_overrides(
-            load_scenario("canopy_wrist_crossing"), "{duration: 11.0%s}" % text, "test"
+            load_scenario("canopy_wrist_crossing"), f"{{duration: 11.0{text}}}", "test"
         )
         results[label] = run(scenario, label, None, record=False, progress=False,
                              plots_on=False)  # fmt: skip

@@ -264,9 +264,11 @@ def test_full_null_space_keeps_the_posture_out_of_the_dropped_direction():
 
     def posture_share(full: bool) -> np.ndarray:
         r = replace(reduction, full_null_space=full)
+
         def tau(t0):
             return compute_osf(J, zeros6, A, zeros9, g, zeros6, zeros6, t0,
                                reduction=r).tau  # fmt: skip
+
         return tau(tau0) - tau(zeros9)
 
     # task accelerations in the singular frame {4}: rows [v; ω] of R_4W J

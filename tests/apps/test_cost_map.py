@@ -1,0 +1,22 @@
+"""The cost map of ``opspace bench`` (where the time of a run goes): its
+parts add up, and its plant-alone contact figure is measured in contact."""
+
+import math
+
+from opspace.apps.cost_map import cost_map, format_cost_map
+from opspace.diagrams.scenario import load_scenario
+
+
+def test_cost_map_of_a_contact_run_measures_the_plant_in_contact():
+    report = cost_map(load_scenario("force_steps_fixed_base"), 0.6)
+    python = sum(report["leaf_systems_us_per_ms"].values())
+    assert math.isclose(python + report["rest_us_per_ms"],
+                        report["total_us_per_ms"], rel_tol=1e-9)  # fmt: skip
+    assert "OperationalSpaceController" in report["leaf_systems_us_per_ms"]
+    # the plant alone restarted from the run's last state (pressing the
+    # plate) stays in contact at every check
+    assert report["plant_alone_contact_share"] == 1.0
+    for key in ("plant_alone_free_us_per_ms", "plant_alone_in_contact_us_per_ms"):
+        assert math.isfinite(report[key]) and report[key] > 0.0
+    lines = format_cost_map("force_steps_fixed_base", report)
+    assert any("plant alone, pressed" in line for line in lines)
