@@ -17,12 +17,13 @@
 # wrist straight after 6 s and, started nearly straight (3°, to cross the
 # arm's straight-wrist configuration as in Fig. 8.8), at once; both times
 # joints 4 and 6 spin up and the run loses contact and saturates
-# (docs/canopy.md).
+# (docs/canopy.md). canopy_wrist_crossing is this job started at 25 deg with
+# the singularity handler, which crosses the straight wrist (Fig. 8.8).
 #
 # The base is velocity controlled (200 Hz, 4 ms link); a null-space posture
 # holds the arm near its start configuration (eq. 8.5's joint 4 among them),
 # so the base follows the tool along the canopy.
-description: "PUMA on the XR4000 polishing an unknown canopy at 10 N (the main job, Figs. 8.7-8.8)"
+description: "PUMA on the XR4000 polishing an unknown canopy at 10 N (the main job, Fig. 8.7)"
 robot: puma560_xr4000
 duration: 52.0
 initial: {q: [0, 0, 90, 0, -25, 139, 0, 45, 0]}
