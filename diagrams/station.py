@@ -339,6 +339,15 @@ def make_station(scenario: Scenario) -> Station:
     builder.Connect(
         plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
     )
+    if scenario.sensor.compensate_tool_inertia:
+        builder.Connect(
+            plant.get_body_spatial_velocities_output_port(),
+            sensor.GetInputPort("body_spatial_velocities"),
+        )
+        builder.Connect(
+            plant.get_body_spatial_accelerations_output_port(),
+            sensor.GetInputPort("body_spatial_accelerations"),
+        )
     if any(s > 0 for s in scenario.sensor.noise_std):
         noise = builder.AddNamedSystem(
             "sensor_noise",

@@ -6,6 +6,8 @@
     input_ports:
     - reaction_forces
     - body_poses
+    - body_spatial_velocities (optional)
+    - body_spatial_accelerations (optional)
     - noise (optional)
     output_ports:
     - wrench_measured
@@ -18,8 +20,24 @@ ordered [f; m] (2.9: f_contact = -f_sensor). For the tool body, quasi-static
 balance gives F_env = -F_joint - F_gravity; the tool's own weight F_gravity
 (mass and centre of mass of the tool body, gravity from the plant) is
 subtracted when ``compensate_tool_weight`` is on, as a JR3 is zeroed with its
-tool attached. The tool's inertial forces (m a) are not compensated: at the
-pad's accelerations they stay below a few tenths of a newton.
+tool attached.
+
+The tool's inertial wrench is in the reading too (Newton-Euler for the tool
+body B, about S's origin So, in S):
+
+    F_env = -F_joint - F_gravity + [f_in; m_in],
+    f_in = m a_Bcm,  m_in = I_Bcm α + ω × I_Bcm ω + p_SoBcm × f_in,
+    a_Bcm = a_So + α × p_SoBcm + ω × (ω × p_SoBcm).
+
+With ``compensate_tool_inertia`` on, the inertial term is added back from the
+tool's measured motion (the plant's body spatial velocity and acceleration:
+what an IMU on the tool, or the arm's encoders differentiated, would give);
+then the reading is the contact wrench alone, as with a tool at rest. Off
+(the default, the thesis's JR3), a moment loop whose gain times the tool's
+inertia nears one reacts to the tool's own angular acceleration: the
+moment gains of the canopy scenarios (kp 200 on 0.008 kg m², about 1.6)
+make the tool shake in free air, and at a 2 ms sample the loop is unstable
+(docs/canopy.md).
 
 Then bias and seeded Gaussian noise (from the ``noise`` port: unit-variance
 samples, scaled by ``noise_std``) are added, and the reading passes a
@@ -56,6 +74,16 @@ class ForceTorqueSensorConfig:
     noise_std: list[float] = field(default_factory=lambda: [0.0] * 6)
     # Subtract the tool's own weight (the sensor is zeroed with the tool on).
     compensate_tool_weight: bool = True
+    # Add the tool's inertial wrench back (from its measured velocity and
+    # acceleration; needs the body_spatial_* ports connected, as the station
+    # does when this is on).
+    compensate_tool_inertia: bool = False
+    # True: ``wrench_measured`` is the filter's state, the reading latched at
+    # the previous sample (a full sample of latency, what the thesis-era
+    # scenarios use). False: it is this sample's filtered reading, computed
+    # from the plant's sampled ports at the tick (a sensor whose DSP runs
+    # faster than the controller; no algebraic loop: those ports are state).
+    sample_latency: bool = True
 
     def validate(self, prefix: str = "sensor") -> None:
         if not self.period > 0:
@@ -110,6 +138,12 @@ class ForceTorqueSensor(LeafSystem):
         self._p_SJc_S = self._X_SJc.translation()
         self._mass = body.default_mass()
         self._p_SScm = body.default_com()
+        # I_Bcm in S (the body frame).
+        self._I_Scm = (
+            body.default_rotational_inertia()
+            .ShiftToCenterOfMass(self._mass, self._p_SScm)
+            .CopyToFullMatrix3()
+        )
         self._g_W = plant.gravity_field().gravity_vector()
         self._alpha = config.alpha
         self._bias = np.asarray(config.bias, dtype=float)
@@ -122,9 +156,20 @@ class ForceTorqueSensor(LeafSystem):
         self._poses_port = self.DeclareAbstractInputPort(
             "body_poses", plant.get_body_poses_output_port().Allocate()
         )
+        self._velocities_port = self.DeclareAbstractInputPort(
+            "body_spatial_velocities",
+            plant.get_body_spatial_velocities_output_port().Allocate(),
+        )
+        self._accelerations_port = self.DeclareAbstractInputPort(
+            "body_spatial_accelerations",
+            plant.get_body_spatial_accelerations_output_port().Allocate(),
+        )
         self._noise_port = self.DeclareVectorInputPort("noise", 6)
         self._state_index = self.DeclareDiscreteState(6)
-        self.DeclareStateOutputPort("wrench_measured", self._state_index)
+        if config.sample_latency:
+            self.DeclareStateOutputPort("wrench_measured", self._state_index)
+        else:
+            self.DeclareVectorOutputPort("wrench_measured", 6, self._calc_latest)
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=config.period, offset_sec=0.0, update=self._update
         )
@@ -140,13 +185,47 @@ class ForceTorqueSensor(LeafSystem):
     def contact_wrench(self, context) -> np.ndarray:
         """The noiseless, unfiltered F_env at S in S, [f; m] (weight compensated
         when configured), from this system's input ports."""
-        return self.contact_wrench_from(
+        F_env = self.contact_wrench_from(
             self._reaction_port.Eval(context), self._poses_port.Eval(context)
         )
+        if self._config.compensate_tool_inertia:
+            if not (
+                self._velocities_port.HasValue(context)
+                and self._accelerations_port.HasValue(context)
+            ):
+                raise RuntimeError(
+                    "sensor.compensate_tool_inertia needs the body_spatial_"
+                    "velocities and body_spatial_accelerations ports connected"
+                )
+            F_env += self.inertial_wrench(
+                self._poses_port.Eval(context),
+                self._velocities_port.Eval(context),
+                self._accelerations_port.Eval(context),
+            )
+        return F_env
+
+    def inertial_wrench(self, body_poses, velocities, accelerations) -> np.ndarray:
+        """The tool's inertial wrench [m a_Bcm; moment about So] in S (the
+        bracket of the module docstring), from the plant's body poses and
+        spatial velocities and accelerations (all in W)."""
+        i = self._body_index
+        R_SW = body_poses[i].rotation().matrix().T
+        V = velocities[i]
+        A = accelerations[i]
+        w = R_SW @ V.rotational()
+        alpha = R_SW @ A.rotational()
+        a_So = R_SW @ A.translational()
+        p = self._p_SScm
+        a_cm = a_So + ts.cross(alpha, p) + ts.cross(w, ts.cross(w, p))
+        f = self._mass * a_cm
+        I_cm = self._I_Scm
+        m = I_cm @ alpha + ts.cross(w, I_cm @ w) + ts.cross(p, f)
+        return np.concatenate([f, m])
 
     def contact_wrench_from(self, reaction_forces, body_poses) -> np.ndarray:
         """:meth:`contact_wrench` from the plant's reaction forces and body
-        poses (for loggers that want the truth the sensor sees)."""
+        poses (for loggers that want the truth the sensor sees), without the
+        inertia compensation."""
         F_CJc_Jc = reaction_forces[self._joint_index]
         # Re-express in S and shift from Jc's origin to S's origin.
         R_SJc = self._R_SJc
@@ -190,9 +269,16 @@ class ForceTorqueSensor(LeafSystem):
             reading + self._bias
         )
 
-    def _update(self, context, discrete_state) -> None:
-        x = self._reading(context)
+    def _filtered(self, context) -> np.ndarray:
+        """y_k = y_{k-1} + α (x_k - y_{k-1}) from the state y_{k-1} and the
+        reading x_k of the inputs now."""
         y = context.get_discrete_state(self._state_index).value()
+        return y + self._alpha * (self._reading(context) - y)
+
+    def _calc_latest(self, context, output) -> None:
+        output.SetFromVector(self._filtered(context))
+
+    def _update(self, context, discrete_state) -> None:
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            y + self._alpha * (x - y)
+            self._filtered(context)
         )

@@ -15,8 +15,10 @@ from opspace.systems.force_torque_sensor import (
 
 
 def _sensor_diagram(config, time_step=0.0):
-    """The PUMA with the sensor wired to its reaction forces and body poses;
-    actuation and external forces exported. Returns (diagram, plant, sensor)."""
+    """The PUMA with the sensor wired to its reaction forces and body poses
+    (and the body velocities and accelerations when it compensates the tool's
+    inertia); actuation and external forces exported. Returns (diagram,
+    plant, sensor)."""
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(time_step))
     add_robot(plant, "puma560")
@@ -28,6 +30,15 @@ def _sensor_diagram(config, time_step=0.0):
     builder.Connect(
         plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
     )
+    if config.compensate_tool_inertia:
+        builder.Connect(
+            plant.get_body_spatial_velocities_output_port(),
+            sensor.GetInputPort("body_spatial_velocities"),
+        )
+        builder.Connect(
+            plant.get_body_spatial_accelerations_output_port(),
+            sensor.GetInputPort("body_spatial_accelerations"),
+        )
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
     builder.ExportInput(plant.get_applied_spatial_force_input_port(), "external")
     return builder.Build(), plant, sensor
@@ -176,3 +187,86 @@ def test_initial_reading_on_a_discrete_plant_is_the_unloaded_one(compensate):
         sensor.GetMyContextFromRoot(context)
     )
     np.testing.assert_allclose(y, 0.0 if compensate else weight, atol=0.05)
+
+
+@pytest.mark.parametrize("compensate", [True, False])
+def test_inertia_compensation_leaves_exactly_the_contact_wrench(compensate):
+    """The arm moving and accelerating (random q, v, τ) with a known wrench on
+    the pad: compensated, the reading is that wrench, to the precision of
+    Drake's own reaction forces (its inverse dynamics, independent of the
+    sensor's Newton-Euler); uncompensated it is off by the tool's inertial
+    wrench, tens of newtons at these accelerations."""
+    F_env_T = np.array([3.0, -4.0, -15.0, 0.2, -0.1, 0.05])
+    config = ForceTorqueSensorConfig(
+        cutoff_frequency=0.0, compensate_tool_inertia=compensate
+    )
+    diagram, plant, sensor = _sensor_diagram(config)  # continuous
+    context = diagram.CreateDefaultContext()
+    pc = plant.GetMyMutableContextFromRoot(context)
+    rng = np.random.default_rng(7)
+    q = get_robot("puma560").pose(plant, "press") + rng.normal(scale=0.3, size=6)
+    plant.SetPositions(pc, q)
+    plant.SetVelocities(pc, rng.normal(scale=1.5, size=6))
+    tool = plant.GetFrameByName("tool")
+    S = plant.GetFrameByName("ft_sensor")
+    X_WT = tool.CalcPoseInWorld(pc)
+    F_W = ts.rotation_to_6d(X_WT.rotation()) @ F_env_T
+    body = plant.GetBodyByName("ft_sensor")
+    applied = ExternallyAppliedSpatialForce()
+    applied.body_index = body.index()
+    applied.p_BoBq_B = tool.CalcPose(pc, body.body_frame()).translation()
+    applied.F_Bq_W = SpatialForce(F_W[3:], F_W[:3])
+    diagram.GetInputPort("external").FixValue(context, [applied])
+    tau = ts.gravity_vector(plant, pc) + rng.normal(scale=20.0, size=6)
+    diagram.GetInputPort("actuation").FixValue(context, tau)
+    A = plant.get_body_spatial_accelerations_output_port().Eval(pc)
+    assert np.linalg.norm(A[int(body.index())].translational()) > 5.0
+    expected = _expected_F_S(F_env_T, tool.CalcPose(pc, S))
+    reading = sensor.contact_wrench(sensor.GetMyContextFromRoot(context))
+    if compensate:
+        np.testing.assert_allclose(reading, expected, atol=1e-8)
+    else:
+        assert np.linalg.norm(reading[:3] - expected[:3]) > 5.0
+
+
+def test_inertia_compensation_needs_its_ports():
+    config = ForceTorqueSensorConfig(compensate_tool_inertia=True)
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(MultibodyPlant(0.0))
+    add_robot(plant, "puma560")
+    plant.Finalize()
+    sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
+    builder.Connect(
+        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
+    )
+    builder.Connect(
+        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
+    )
+    builder.ExportInput(plant.get_actuation_input_port(), "actuation")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    diagram.GetInputPort("actuation").FixValue(context, np.zeros(6))
+    with pytest.raises(RuntimeError, match="compensate_tool_inertia"):
+        sensor.contact_wrench(sensor.GetMyContextFromRoot(context))
+
+
+@pytest.mark.parametrize("latency", [True, False])
+def test_sample_latency_is_one_sample_or_none(latency):
+    """With the latency the output is the filter's state (the previous
+    sample); without it, this sample's filtered reading from the inputs now,
+    y = y_prev + α (x - y_prev), before the update has stored it."""
+    F = np.array([0, 0, -10.0, 0, 0, 0])
+    config = ForceTorqueSensorConfig(cutoff_frequency=50.0, sample_latency=latency)
+    diagram, context, sensor, X_ST = _static_setup(config, F)
+    sensor_context = sensor.GetMyMutableContextFromRoot(context)
+    x = _expected_F_S(F, X_ST)
+    y_prev = np.array([0.0, 0.0, 3.0, 0.0, 0.0, 0.0])  # a state off the reading
+    sensor_context.SetDiscreteState(0, y_prev)
+    y = sensor.GetOutputPort("wrench_measured").Eval(sensor_context)
+    expected = y_prev if latency else y_prev + config.alpha * (x - y_prev)
+    np.testing.assert_allclose(y, expected, atol=1e-9)
+    # the update stores what the latency-free output showed
+    values = sensor.EvalUniquePeriodicDiscreteUpdate(sensor_context)
+    np.testing.assert_allclose(
+        values.get_vector(0).value(), y_prev + config.alpha * (x - y_prev), atol=1e-9
+    )
