@@ -40,7 +40,7 @@ LOGGED_PORTS = (
     ("tau", "controller_stack", "robot.actuation"),
     ("tau", "station", "robot.net_actuation"),  # velocity servo on every joint
     ("diagnostics", "controller_stack", "controller.diagnostics"),
-    ("wrench_measured", "station", "ft_sensor.wrench_measured"),
+    ("wrench_measured", "station", "ft_sensor.wrench_logged"),
     ("F_desired", "controller_stack", "reference.F_desired"),
     ("V_desired", "controller_stack", "reference.V_WT_desired"),
     ("wrench_true", "station", "contact.wrench_true"),

@@ -23,6 +23,9 @@ Exported ports (:data:`STATION_INPUTS`, :data:`STATION_OUTPUTS`):
 ``ft_sensor.wrench_measured`` out: the F/T reading, [f; m] at S in S (the
                             environment on the tool, filtered, with noise;
                             with the scenario's injected sensor faults)
+``ft_sensor.wrench_logged`` out: the reading the sensor latched at this tick
+                            (what the controller read at it, with
+                            ``sensor.sample_latency: false``); the loggers'
 ``contact.wrench_true``     out: the contact solver's wrench on the tool body,
                             [f; m] at S in S
 ``tool.pose``               out: X_WT of the operational frame (RigidTransform)
@@ -69,6 +72,7 @@ STATION_INPUTS = ("robot.actuation",)
 STATION_OUTPUTS = (
     "robot.state",
     "ft_sensor.wrench_measured",
+    "ft_sensor.wrench_logged",
     "contact.wrench_true",
     "tool.pose",
     "plant.body_poses",
@@ -355,13 +359,14 @@ def make_station(scenario: Scenario) -> Station:
         )
         builder.Connect(noise.get_output_port(), sensor.GetInputPort("noise"))
     reading = sensor.GetOutputPort("wrench_measured")
+    logged = sensor.GetOutputPort("wrench_latched")
     if scenario.faults.sensor:
         faults = builder.AddNamedSystem(
             "sensor_faults",
             SensorFaults(scenario.faults.sensor, scenario.sensor.period),
         )
         builder.Connect(reading, faults.GetInputPort("wrench_in"))
-        reading = faults.GetOutputPort("wrench_out")
+        reading = logged = faults.GetOutputPort("wrench_out")
     true_wrench = builder.AddNamedSystem(
         "true_contact_wrench", TrueContactWrench(plant, scene_graph)
     )
@@ -387,6 +392,7 @@ def make_station(scenario: Scenario) -> Station:
     for port, name in (
         (plant.get_state_output_port(), "robot.state"),
         (reading, "ft_sensor.wrench_measured"),
+        (logged, "ft_sensor.wrench_logged"),
         (true_wrench.GetOutputPort("wrench"), "contact.wrench_true"),
         (tool_pose.GetOutputPort("X_WF"), "tool.pose"),
         (plant.get_body_poses_output_port(), "plant.body_poses"),

@@ -11,6 +11,7 @@
     - noise (optional)
     output_ports:
     - wrench_measured
+    - wrench_latched
 
 Reads the plant's reaction wrench at the weld between ``link6`` and the tool
 body ``ft_sensor`` (the arm's pull on the tool, F_CJc_Jc), and turns it into
@@ -79,10 +80,12 @@ class ForceTorqueSensorConfig:
     # does when this is on).
     compensate_tool_inertia: bool = False
     # True: ``wrench_measured`` is the filter's state, the reading latched at
-    # the previous sample (a full sample of latency, what the thesis-era
-    # scenarios use). False: it is this sample's filtered reading, computed
-    # from the plant's sampled ports at the tick (a sensor whose DSP runs
-    # faster than the controller; no algebraic loop: those ports are state).
+    # the previous tick: the controller, which reads the plant's state after
+    # the plant's step, reads a reading one sample older than that state (the
+    # thesis-era scenarios). False: it is this tick's filtered reading,
+    # computed from the plant's sampled ports (state, so no algebraic loop):
+    # the reading of the state the controller reads (a sensor whose DSP runs
+    # faster than the controller). ``wrench_latched`` is the state either way.
     sample_latency: bool = True
 
     def validate(self, prefix: str = "sensor") -> None:
@@ -134,8 +137,13 @@ class ForceTorqueSensor(LeafSystem):
         # X_SJc: the joint's child frame in the sensor (body) frame.
         context = plant.CreateDefaultContext()
         self._X_SJc = joints[0].frame_on_child().CalcPose(context, body.body_frame())
-        self._R_SJc = self._X_SJc.rotation().matrix()
-        self._p_SJc_S = self._X_SJc.translation()
+        R_SJc = self._X_SJc.rotation().matrix()
+        p_SJc_S = self._X_SJc.translation()
+        # [f; m] at Jc in Jc -> at S's origin in S, negated.
+        Phi = np.zeros((6, 6))
+        Phi[:3, :3] = Phi[3:, 3:] = R_SJc
+        Phi[3:, :3] = ts.skew(p_SJc_S) @ R_SJc
+        self._minus_Phi = -Phi
         self._mass = body.default_mass()
         self._p_SScm = body.default_com()
         # I_Bcm in S (the body frame).
@@ -145,6 +153,15 @@ class ForceTorqueSensor(LeafSystem):
             .CopyToFullMatrix3()
         )
         self._g_W = plant.gravity_field().gravity_vector()
+        self._mg_W = self._mass * self._g_W
+        p_hat = ts.skew(self._p_SScm)
+        self._Psi = np.vstack([np.eye(3), p_hat])
+        self._M_So = np.block(
+            [
+                [self._mass * np.eye(3), -self._mass * p_hat],
+                [self._mass * p_hat, self._I_Scm - self._mass * p_hat @ p_hat],
+            ]
+        )
         self._alpha = config.alpha
         self._bias = np.asarray(config.bias, dtype=float)
         self._noise_std = np.asarray(config.noise_std, dtype=float)
@@ -167,9 +184,16 @@ class ForceTorqueSensor(LeafSystem):
         self._noise_port = self.DeclareVectorInputPort("noise", 6)
         self._state_index = self.DeclareDiscreteState(6)
         if config.sample_latency:
-            self.DeclareStateOutputPort("wrench_measured", self._state_index)
+            self._measured = self.DeclareStateOutputPort(
+                "wrench_measured", self._state_index
+            )
         else:
-            self.DeclareVectorOutputPort("wrench_measured", 6, self._calc_latest)
+            self._measured = self.DeclareVectorOutputPort(
+                "wrench_measured", 6, self._calc_measured
+            )
+        # What the last sample stored: with no latency, the value the
+        # controller read at this tick (what the loggers record).
+        self.DeclareStateOutputPort("wrench_latched", self._state_index)
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=config.period, offset_sec=0.0, update=self._update
         )
@@ -183,11 +207,10 @@ class ForceTorqueSensor(LeafSystem):
         return self._config
 
     def contact_wrench(self, context) -> np.ndarray:
-        """The noiseless, unfiltered F_env at S in S, [f; m] (weight compensated
-        when configured), from this system's input ports."""
-        F_env = self.contact_wrench_from(
-            self._reaction_port.Eval(context), self._poses_port.Eval(context)
-        )
+        """The noiseless, unfiltered F_env at S in S, [f; m] (weight and,
+        when configured, inertia compensated), from this system's inputs."""
+        poses = self._poses_port.Eval(context)
+        F_env = self.contact_wrench_from(self._reaction_port.Eval(context), poses)
         if self._config.compensate_tool_inertia:
             if not (
                 self._velocities_port.HasValue(context)
@@ -198,50 +221,47 @@ class ForceTorqueSensor(LeafSystem):
                     "velocities and body_spatial_accelerations ports connected"
                 )
             F_env += self.inertial_wrench(
-                self._poses_port.Eval(context),
+                poses,
                 self._velocities_port.Eval(context),
                 self._accelerations_port.Eval(context),
             )
         return F_env
 
     def inertial_wrench(self, body_poses, velocities, accelerations) -> np.ndarray:
-        """The tool's inertial wrench [m a_Bcm; moment about So] in S (the
-        bracket of the module docstring), from the plant's body poses and
-        spatial velocities and accelerations (all in W)."""
+        """The tool's inertial wrench [f_in; m_in] about So in S (the module
+        docstring's), from the plant's body poses and spatial velocities and
+        accelerations (all in W): M_So [a_So; α] plus the ω terms, with the
+        spatial inertia about So M_So = [[m 1, -m p̂], [m p̂, I_So]]."""
         i = self._body_index
         R_SW = body_poses[i].rotation().matrix().T
-        V = velocities[i]
         A = accelerations[i]
-        w = R_SW @ V.rotational()
-        alpha = R_SW @ A.rotational()
-        a_So = R_SW @ A.translational()
-        p = self._p_SScm
-        a_cm = a_So + ts.cross(alpha, p) + ts.cross(w, ts.cross(w, p))
-        f = self._mass * a_cm
-        I_cm = self._I_Scm
-        m = I_cm @ alpha + ts.cross(w, I_cm @ w) + ts.cross(p, f)
-        return np.concatenate([f, m])
+        w = R_SW @ velocities[i].rotational()
+        F = self._M_So @ np.concatenate(
+            [R_SW @ A.translational(), R_SW @ A.rotational()]
+        )
+        f_q = self._mass * ts.cross(w, ts.cross(w, self._p_SScm))
+        F[:3] += f_q
+        F[3:] += ts.cross(w, self._I_Scm @ w) + ts.cross(self._p_SScm, f_q)
+        return F
 
     def contact_wrench_from(self, reaction_forces, body_poses) -> np.ndarray:
         """:meth:`contact_wrench` from the plant's reaction forces and body
         poses (for loggers that want the truth the sensor sees), without the
         inertia compensation."""
         F_CJc_Jc = reaction_forces[self._joint_index]
-        # Re-express in S and shift from Jc's origin to S's origin.
-        R_SJc = self._R_SJc
-        f_S = R_SJc @ F_CJc_Jc.translational()
-        m_Jc_S = R_SJc @ F_CJc_Jc.rotational()
-        m_S = m_Jc_S + ts.cross(self._p_SJc_S, f_S)  # moment about S's origin
-        F_env = -np.concatenate([f_S, m_S])  # quasi-static balance, see above
+        # Re-expressed in S and shifted from Jc's origin to S's origin (the
+        # constant Φ), negated: quasi-static balance, see above.
+        F_env = self._minus_Phi @ np.concatenate(
+            [F_CJc_Jc.translational(), F_CJc_Jc.rotational()]
+        )
         if self._config.compensate_tool_weight:
             F_env -= self._weight_S(body_poses)
         return F_env
 
     def _weight_S(self, body_poses) -> np.ndarray:
-        """The tool's weight as a wrench [f; m] at S in S."""
+        """The tool's weight as a wrench [f; m] at S in S: [1; p̂_SScm] f_g_S."""
         R_WS = body_poses[self._body_index].rotation().matrix()
-        f_g_S = R_WS.T @ (self._mass * self._g_W)
-        return np.concatenate([f_g_S, ts.cross(self._p_SScm, f_g_S)])
+        return self._Psi @ (R_WS.T @ self._mg_W)
 
     def _unloaded_reading(self, body_poses) -> np.ndarray:
         """F_env of the tool at rest and out of contact: zero when the weight
@@ -270,15 +290,16 @@ class ForceTorqueSensor(LeafSystem):
         )
 
     def _filtered(self, context) -> np.ndarray:
-        """y_k = y_{k-1} + α (x_k - y_{k-1}) from the state y_{k-1} and the
-        reading x_k of the inputs now."""
+        """y_k = y_{k-1} + α (x_k - y_{k-1}): the state and this tick's reading."""
         y = context.get_discrete_state(self._state_index).value()
         return y + self._alpha * (self._reading(context) - y)
 
-    def _calc_latest(self, context, output) -> None:
+    def _calc_measured(self, context, output) -> None:
         output.SetFromVector(self._filtered(context))
 
     def _update(self, context, discrete_state) -> None:
-        discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            self._filtered(context)
-        )
+        if self._config.sample_latency:
+            y = self._filtered(context)
+        else:  # the value the controller read at this tick (cached)
+            y = self._measured.Eval(context)
+        discrete_state.get_mutable_vector(self._state_index).SetFromVector(y)

@@ -5,6 +5,7 @@ import pytest
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ZeroOrderHold
 
 from opspace.analysis import task_space as ts
 from opspace.diagrams.robots import add_robot, get_robot
@@ -14,7 +15,7 @@ from opspace.systems.force_torque_sensor import (
 )
 
 
-def _sensor_diagram(config, time_step=0.0):
+def _sensor_diagram(config, time_step=0.0, hold_period=None):
     """The PUMA with the sensor wired to its reaction forces and body poses
     (and the body velocities and accelerations when it compensates the tool's
     inertia); actuation and external forces exported. Returns (diagram,
@@ -41,6 +42,10 @@ def _sensor_diagram(config, time_step=0.0):
         )
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
     builder.ExportInput(plant.get_applied_spatial_force_input_port(), "external")
+    if hold_period is not None:  # samples the reading as a controller does
+        hold = builder.AddNamedSystem("hold", ZeroOrderHold(hold_period, 6))
+        builder.Connect(sensor.GetOutputPort("wrench_measured"), hold.get_input_port())
+        builder.ExportOutput(hold.get_output_port(), "held")
     return builder.Build(), plant, sensor
 
 
@@ -252,21 +257,36 @@ def test_inertia_compensation_needs_its_ports():
 
 @pytest.mark.parametrize("latency", [True, False])
 def test_sample_latency_is_one_sample_or_none(latency):
-    """With the latency the output is the filter's state (the previous
-    sample); without it, this sample's filtered reading from the inputs now,
-    y = y_prev + α (x - y_prev), before the update has stored it."""
-    F = np.array([0, 0, -10.0, 0, 0, 0])
-    config = ForceTorqueSensorConfig(cutoff_frequency=50.0, sample_latency=latency)
-    diagram, context, sensor, X_ST = _static_setup(config, F)
-    sensor_context = sensor.GetMyMutableContextFromRoot(context)
-    x = _expected_F_S(F, X_ST)
-    y_prev = np.array([0.0, 0.0, 3.0, 0.0, 0.0, 0.0])  # a state off the reading
-    sensor_context.SetDiscreteState(0, y_prev)
-    y = sensor.GetOutputPort("wrench_measured").Eval(sensor_context)
-    expected = y_prev if latency else y_prev + config.alpha * (x - y_prev)
-    np.testing.assert_allclose(y, expected, atol=1e-9)
-    # the update stores what the latency-free output showed
-    values = sensor.EvalUniquePeriodicDiscreteUpdate(sensor_context)
-    np.testing.assert_allclose(
-        values.get_vector(0).value(), y_prev + config.alpha * (x - y_prev), atol=1e-9
-    )
+    """A discrete plant stepping at the sensor's period, the arm moving (zero
+    torque: it falls); a zero-order hold samples ``wrench_measured`` at each
+    tick as the controller does (a discrete update, after the plant's step).
+    Without the latency it holds the reading of the plant's state then; with
+    it, that of the state one tick before. ``wrench_latched`` (what the
+    loggers record) is, without the latency, what the hold read."""
+    from pydrake.systems.analysis import Simulator
+
+    config = ForceTorqueSensorConfig(cutoff_frequency=0.0, sample_latency=latency)
+    diagram, plant, sensor = _sensor_diagram(config, time_step=0.001, hold_period=0.001)
+    context = diagram.CreateDefaultContext()
+    pc = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(pc, get_robot("puma560").pose(plant, "press"))
+    diagram.GetInputPort("actuation").FixValue(context, np.zeros(6))
+    diagram.GetInputPort("external").FixValue(context, [])
+    simulator = Simulator(diagram, context)
+    simulator.Initialize()
+    sensor_context = sensor.GetMyContextFromRoot(context)
+    now, held, latched = [], [], []
+    for k in range(1, 30):
+        simulator.AdvanceTo(0.001 * k + 1e-6)  # the events at t_k are done
+        now.append(sensor.contact_wrench(sensor_context))
+        held.append(diagram.GetOutputPort("held").Eval(context).copy())
+        latched.append(
+            sensor.GetOutputPort("wrench_latched").Eval(sensor_context).copy()
+        )
+    now, held, latched = np.array(now), np.array(held), np.array(latched)
+    assert np.abs(np.diff(now[5:], axis=0)).max() > 1e-3  # the reading moves
+    if latency:
+        np.testing.assert_allclose(held[6:], now[5:-1], atol=1e-9)
+    else:
+        np.testing.assert_allclose(held[5:], now[5:], atol=1e-9)
+        np.testing.assert_allclose(latched[5:], held[5:], atol=1e-9)
