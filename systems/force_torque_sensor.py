@@ -35,9 +35,9 @@ tool's measured motion (the plant's body spatial velocity and acceleration:
 what an IMU on the tool, or the arm's encoders differentiated, would give);
 then the reading is the contact wrench alone, as with a tool at rest. Off
 (the default, the thesis's JR3), a moment loop whose gain times the tool's
-inertia nears one reacts to the tool's own angular acceleration: the
-moment gains of the canopy scenarios (kp 200 on 0.008 kg m², about 1.6)
-make the tool shake in free air, and at a 2 ms sample the loop is unstable
+inertia nears one reacts to the tool's own angular acceleration: with the
+moment gains of the canopy scenarios (kp 200 on 0.008 kg m², about 1.6) it
+is tame at a 1 ms sample, but at 2 ms the tool shakes in free air
 (docs/canopy.md).
 
 Then bias and seeded Gaussian noise (from the ``noise`` port: unit-variance
