@@ -63,7 +63,7 @@ from opspace.analysis.canopy import Canopy
 from opspace.diagrams.robots import add_robot, get_robot, make_robot_plant, pose_to_q
 from opspace.diagrams.scenario import Scenario, ScenarioError
 from opspace.systems.base_velocity_servo import BaseVelocityServo
-from opspace.systems.force_torque_sensor import ForceTorqueSensor
+from opspace.systems.force_torque_sensor import ForceTorqueSensor, connect_to_plant
 from opspace.systems.frame_pose import FramePose
 from opspace.systems.sensor_faults import SensorFaults
 from opspace.systems.true_contact_wrench import TrueContactWrench
@@ -337,21 +337,7 @@ def make_station(scenario: Scenario) -> Station:
     sensor = builder.AddNamedSystem(
         "ft_sensor", ForceTorqueSensor(plant, scenario.sensor)
     )
-    builder.Connect(
-        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
-    )
-    builder.Connect(
-        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
-    )
-    if scenario.sensor.compensate_tool_inertia:
-        builder.Connect(
-            plant.get_body_spatial_velocities_output_port(),
-            sensor.GetInputPort("body_spatial_velocities"),
-        )
-        builder.Connect(
-            plant.get_body_spatial_accelerations_output_port(),
-            sensor.GetInputPort("body_spatial_accelerations"),
-        )
+    connect_to_plant(builder, plant, sensor)
     if any(s > 0 for s in scenario.sensor.noise_std):
         noise = builder.AddNamedSystem(
             "sensor_noise",

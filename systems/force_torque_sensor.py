@@ -109,6 +109,29 @@ class ForceTorqueSensorConfig:
         return 1.0 - np.exp(-2.0 * np.pi * self.cutoff_frequency * self.period)
 
 
+def connect_to_plant(builder, plant, sensor, motion: bool | None = None) -> None:
+    """Connects the plant's ports ``sensor`` reads: reaction forces and body
+    poses, and, when ``motion`` (default: the sensor compensates the tool's
+    inertia), the body spatial velocities and accelerations."""
+    pairs = [
+        (plant.get_reaction_forces_output_port(), "reaction_forces"),
+        (plant.get_body_poses_output_port(), "body_poses"),
+    ]
+    if sensor.config.compensate_tool_inertia if motion is None else motion:
+        pairs += [
+            (
+                plant.get_body_spatial_velocities_output_port(),
+                "body_spatial_velocities",
+            ),
+            (
+                plant.get_body_spatial_accelerations_output_port(),
+                "body_spatial_accelerations",
+            ),
+        ]
+    for port, name in pairs:
+        builder.Connect(port, sensor.GetInputPort(name))
+
+
 class ForceTorqueSensor(LeafSystem):
     """See the module docstring.
 
@@ -136,9 +159,9 @@ class ForceTorqueSensor(LeafSystem):
         self._body_index = int(body.index())
         # X_SJc: the joint's child frame in the sensor (body) frame.
         context = plant.CreateDefaultContext()
-        self._X_SJc = joints[0].frame_on_child().CalcPose(context, body.body_frame())
-        R_SJc = self._X_SJc.rotation().matrix()
-        p_SJc_S = self._X_SJc.translation()
+        X_SJc = joints[0].frame_on_child().CalcPose(context, body.body_frame())
+        R_SJc = X_SJc.rotation().matrix()
+        p_SJc_S = X_SJc.translation()
         # [f; m] at Jc in Jc -> at S's origin in S, negated.
         Phi = np.zeros((6, 6))
         Phi[:3, :3] = Phi[3:, 3:] = R_SJc
@@ -152,8 +175,7 @@ class ForceTorqueSensor(LeafSystem):
             .ShiftToCenterOfMass(self._mass, self._p_SScm)
             .CopyToFullMatrix3()
         )
-        self._g_W = plant.gravity_field().gravity_vector()
-        self._mg_W = self._mass * self._g_W
+        self._mg_W = self._mass * plant.gravity_field().gravity_vector()
         p_hat = ts.skew(self._p_SScm)
         self._Psi = np.vstack([np.eye(3), p_hat])
         self._M_So = np.block(

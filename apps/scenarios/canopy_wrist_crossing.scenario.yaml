@@ -19,12 +19,7 @@ description: "Fig. 8.8: polishing the canopy across the arm's straight wrist (si
 robot: puma560_xr4000
 duration: 52.0
 initial: {q: [0, 0, 90, 0, -25, 159, 0, 25, 0]}
-# 500 Hz (the thesis's servo rate is 500-1000 Hz): the plant, the controller
-# and the sensor at 2 ms, for real time (docs/canopy.md). What makes the
-# force and moment loops hold at 2 ms: the sensor compensates the tool's own
-# inertial wrench (else the moment gains close a loop on the tool's 0.008
-# kg m2, gain about 1.6) and hands the controller this tick's reading (the
-# thesis-era one-sample latency makes the normal force ring at 25-80 Hz).
+# 500 Hz with the sensor's two options, as canopy_polishing (see there).
 plant: {time_step: 0.002, discrete_contact_approximation: sap}
 controller:
   period: 0.002

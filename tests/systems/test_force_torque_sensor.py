@@ -12,6 +12,7 @@ from opspace.diagrams.robots import add_robot, get_robot
 from opspace.systems.force_torque_sensor import (
     ForceTorqueSensor,
     ForceTorqueSensorConfig,
+    connect_to_plant,
 )
 
 
@@ -25,21 +26,7 @@ def _sensor_diagram(config, time_step=0.0, hold_period=None):
     add_robot(plant, "puma560")
     plant.Finalize()
     sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
-    builder.Connect(
-        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
-    )
-    builder.Connect(
-        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
-    )
-    if config.compensate_tool_inertia:
-        builder.Connect(
-            plant.get_body_spatial_velocities_output_port(),
-            sensor.GetInputPort("body_spatial_velocities"),
-        )
-        builder.Connect(
-            plant.get_body_spatial_accelerations_output_port(),
-            sensor.GetInputPort("body_spatial_accelerations"),
-        )
+    connect_to_plant(builder, plant, sensor)
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
     builder.ExportInput(plant.get_applied_spatial_force_input_port(), "external")
     if hold_period is not None:  # samples the reading as a controller does
@@ -47,6 +34,22 @@ def _sensor_diagram(config, time_step=0.0, hold_period=None):
         builder.Connect(sensor.GetOutputPort("wrench_measured"), hold.get_input_port())
         builder.ExportOutput(hold.get_output_port(), "held")
     return builder.Build(), plant, sensor
+
+
+def _apply_on_pad(diagram, context, plant, F_env_T) -> np.ndarray:
+    """Fixes the environment's wrench F_env_T (at the tool point, in T) on the
+    pad through the ``external`` port; returns it in W, [f; m]."""
+    pc = plant.GetMyContextFromRoot(context)
+    tool = plant.GetFrameByName("tool")
+    X_WT = tool.CalcPoseInWorld(pc)
+    F_W = ts.rotation_to_6d(X_WT.rotation()) @ np.asarray(F_env_T, dtype=float)
+    body = plant.GetBodyByName("ft_sensor")
+    applied = ExternallyAppliedSpatialForce()
+    applied.body_index = body.index()
+    applied.p_BoBq_B = tool.CalcPose(pc, body.body_frame()).translation()
+    applied.F_Bq_W = SpatialForce(F_W[3:], F_W[:3])
+    diagram.GetInputPort("external").FixValue(context, [applied])
+    return F_W
 
 
 def _static_setup(config, F_env_T, q=None):
@@ -60,15 +63,7 @@ def _static_setup(config, F_env_T, q=None):
     plant.SetPositions(pc, q)
     tool = plant.GetFrameByName("tool")
     S = plant.GetFrameByName("ft_sensor")
-    X_WT = tool.CalcPoseInWorld(pc)
-    # The environment's wrench on the pad at the tool point, given in T.
-    F_W = ts.rotation_to_6d(X_WT.rotation()) @ np.asarray(F_env_T, dtype=float)
-    body = plant.GetBodyByName("ft_sensor")
-    applied = ExternallyAppliedSpatialForce()
-    applied.body_index = body.index()
-    applied.p_BoBq_B = tool.CalcPose(pc, body.body_frame()).translation()
-    applied.F_Bq_W = SpatialForce(F_W[3:], F_W[:3])
-    diagram.GetInputPort("external").FixValue(context, [applied])
+    F_W = _apply_on_pad(diagram, context, plant, F_env_T)
     J = ts.jacobian(plant, pc, tool)
     tau = ts.gravity_vector(plant, pc) - J.T @ F_W
     diagram.GetInputPort("actuation").FixValue(context, tau)
@@ -214,14 +209,8 @@ def test_inertia_compensation_leaves_exactly_the_contact_wrench(compensate):
     plant.SetVelocities(pc, rng.normal(scale=1.5, size=6))
     tool = plant.GetFrameByName("tool")
     S = plant.GetFrameByName("ft_sensor")
-    X_WT = tool.CalcPoseInWorld(pc)
-    F_W = ts.rotation_to_6d(X_WT.rotation()) @ F_env_T
     body = plant.GetBodyByName("ft_sensor")
-    applied = ExternallyAppliedSpatialForce()
-    applied.body_index = body.index()
-    applied.p_BoBq_B = tool.CalcPose(pc, body.body_frame()).translation()
-    applied.F_Bq_W = SpatialForce(F_W[3:], F_W[:3])
-    diagram.GetInputPort("external").FixValue(context, [applied])
+    _apply_on_pad(diagram, context, plant, F_env_T)
     tau = ts.gravity_vector(plant, pc) + rng.normal(scale=20.0, size=6)
     diagram.GetInputPort("actuation").FixValue(context, tau)
     A = plant.get_body_spatial_accelerations_output_port().Eval(pc)
@@ -241,12 +230,7 @@ def test_inertia_compensation_needs_its_ports():
     add_robot(plant, "puma560")
     plant.Finalize()
     sensor = builder.AddSystem(ForceTorqueSensor(plant, config))
-    builder.Connect(
-        plant.get_reaction_forces_output_port(), sensor.GetInputPort("reaction_forces")
-    )
-    builder.Connect(
-        plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses")
-    )
+    connect_to_plant(builder, plant, sensor, motion=False)
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
