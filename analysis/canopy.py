@@ -67,10 +67,11 @@ class Canopy:
         return X[keep], Y[keep], slope[keep] * spacing**2
 
     def coverage(self, points_W, pad_radius: float, spacing: float = 0.01) -> float:
-        """The share of the canopy's area within ``pad_radius`` (in x, y) of
-        any of ``points_W`` (3 × N, the pad's contact points)."""
+        """The share of the canopy's area under the pad at any of
+        ``points_W`` (3 × N, the pad's contact points): the surface within
+        ``pad_radius`` of the point, measured in space (:func:`_touched`)."""
         X, Y, dA = self.area_grid(spacing)
-        touched = _touched(X, Y, points_W, pad_radius, spacing)
+        touched = _touched(self, X, Y, points_W, pad_radius, spacing)
         return float(dA[touched].sum() / dA.sum()) if touched.any() else 0.0
 
     def coverage_by_slope(self, points_W, pad_radius: float,
@@ -81,7 +82,7 @@ class Canopy:
         :data:`SLOPE_BANDS` (the grid stops at 80°, the jig's edge)."""
         X, Y, dA = self.area_grid(spacing)
         slope_deg = self.slope_deg(X, Y)
-        touched = _touched(X, Y, points_W, pad_radius, spacing)
+        touched = _touched(self, X, Y, points_W, pad_radius, spacing)
         out = {}
         for name, low, high in SLOPE_BANDS:
             band = (slope_deg > low) & (slope_deg <= high)
@@ -95,9 +96,11 @@ def dwell_map(canopy: Canopy, points_W, dt: float, pad_radius: float,
               spacing: float = 0.01):  # fmt: skip
     """How long the pad covered each cell of the canopy's area grid: (X, Y,
     dwell [s]) with dwell = dt × the number of ``points_W`` (the pad's
-    contact points, one per sample of period dt) within ``pad_radius`` (x,
-    y) of the cell's centre. A cell with zero dwell was missed."""
+    contact points, one per sample of period dt) under which the cell lies
+    (within ``pad_radius`` in space, as :func:`_touched`). A cell with zero
+    dwell was missed."""
     X, Y, _ = canopy.area_grid(spacing)
+    Z = canopy.height(X, Y)
     dwell = np.zeros(X.shape)
     points = np.asarray(points_W, float)
     if points.size:
@@ -105,7 +108,7 @@ def dwell_map(canopy: Canopy, points_W, dt: float, pad_radius: float,
         cells, counts = np.unique(np.round(points[:2] / (spacing / 2)).astype(int),
                                   axis=1, return_counts=True)  # fmt: skip
         for (cx, cy), n in zip((cells * (spacing / 2)).T, counts, strict=True):
-            dwell[(X - cx) ** 2 + (Y - cy) ** 2 <= pad_radius**2] += n * dt
+            dwell[_under_pad(canopy, X, Y, Z, cx, cy, pad_radius**2)] += n * dt
     return X, Y, dwell
 
 
@@ -117,7 +120,9 @@ class RunningCoverage:
     for the same points."""
 
     def __init__(self, canopy: Canopy, pad_radius: float, spacing: float = 0.01):
+        self._canopy = canopy
         self._X, self._Y, self._dA = canopy.area_grid(spacing)
+        self._Z = canopy.height(self._X, self._Y)
         self._touched = np.zeros(self._X.shape, dtype=bool)
         self._r2, self._half = pad_radius**2, spacing / 2
         self._seen: set = set()
@@ -131,7 +136,8 @@ class RunningCoverage:
             return
         self._seen.add(cell)
         cx, cy = cell[0] * self._half, cell[1] * self._half
-        new = ((self._X - cx) ** 2 + (self._Y - cy) ** 2 <= self._r2) & ~self._touched
+        under = _under_pad(self._canopy, self._X, self._Y, self._Z, cx, cy, self._r2)
+        new = under & ~self._touched
         self._touched |= new
         self._area += float(self._dA[new].sum())
 
@@ -145,14 +151,28 @@ SLOPE_BANDS = (("le30", -1.0, 30.0), ("30_60", 30.0, 60.0), ("60_75", 60.0, 75.0
                ("gt75", 75.0, 90.0))  # fmt: skip
 
 
-def _touched(X, Y, points_W, pad_radius: float, spacing: float) -> np.ndarray:
-    """The grid cells within ``pad_radius`` (x, y) of a point of ``points_W``."""
+def _under_pad(canopy, X, Y, Z, cx: float, cy: float, r2: float) -> np.ndarray:
+    """The cells (X, Y, Z on the surface) under a pad of radius² ``r2`` in
+    contact over (cx, cy): within its radius of the surface point there, in
+    space (on a slope α the pad's patch seen from above is r cos α across
+    the slope, not r; a point off the surface falls back to x, y)."""
+    cz = canopy.height(cx, cy)
+    d2 = (X - cx) ** 2 + (Y - cy) ** 2
+    if np.isfinite(cz):
+        d2 = d2 + (Z - cz) ** 2
+    return d2 <= r2
+
+
+def _touched(canopy, X, Y, points_W, pad_radius: float, spacing: float) -> np.ndarray:
+    """The grid cells under the pad at any point of ``points_W``
+    (:func:`_under_pad`)."""
     touched = np.zeros(X.shape, dtype=bool)
     points = np.asarray(points_W, float)
     if points.size == 0:
         return touched
+    Z = canopy.height(X, Y)
     # Thin the points to one per half cell (they come at the control rate).
     cells = np.unique(np.round(points[:2] / (spacing / 2)).astype(int), axis=1)
     for cx, cy in (cells * (spacing / 2)).T:
-        touched |= (X - cx) ** 2 + (Y - cy) ** 2 <= pad_radius**2
+        touched |= _under_pad(canopy, X, Y, Z, cx, cy, pad_radius**2)
     return touched

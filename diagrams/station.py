@@ -66,6 +66,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, RandomSource
 
 from opspace.analysis.canopy import Canopy
+from opspace.analysis.canopy_mesh import MeshCanopy
 from opspace.diagrams.canopy_files import load_mesh_canopy, resolve_mesh_path
 from opspace.diagrams.robots import add_robot, get_robot, make_robot_plant, pose_to_q
 from opspace.diagrams.scenario import Scenario
@@ -263,31 +264,62 @@ def _properties(c) -> ProximityProperties:
     return props
 
 
-def add_canopy(scenario: Scenario, plant, p_WT0: np.ndarray) -> Canopy | None:
-    """Registers the scenario's canopy (an ellipsoid's upper half shows; the
-    lower half is inside the jig) on the world body."""
+def place_canopy(scenario: Scenario, p_WT0: np.ndarray) -> Canopy | None:
+    """The scenario's canopy placed in the world (its surface over
+    ``tool_over`` lies ``gap_below_tool`` under the tool's start p_WT0), or
+    None: what :func:`add_canopy` registers, as geometry only (the coverage
+    job's planner reads its outline)."""
     c = scenario.environment.canopy
     if c is None:
         return None
-    if c.mesh:
-        return _add_mesh_canopy(scenario, plant, p_WT0)
-    a, b, h = c.semi_axes
     x, y = c.tool_over
+    if c.mesh:
+        canopy_C = load_mesh_canopy(c.mesh, "environment.canopy.mesh")
+        z_surface = float(canopy_C.height(x, y))
+        origin = np.array([p_WT0[0] - x, p_WT0[1] - y,
+                           p_WT0[2] - c.gap_below_tool - z_surface])  # fmt: skip
+        return canopy_C.placed(origin)
+    a, b, h = c.semi_axes
     z_surface = h * np.sqrt(1.0 - (x / a) ** 2 - (y / b) ** 2)
     center = np.array(
         [p_WT0[0] - x, p_WT0[1] - y, p_WT0[2] - c.gap_below_tool - z_surface]
     )
-    X_WC = RigidTransform(center)
-    shape = Ellipsoid(a, b, h)
+    return Canopy(center, np.array([a, b, h]))
+
+
+def jig_box(canopy) -> tuple[np.ndarray, np.ndarray, float]:
+    """The jig under a placed canopy: (centre x–y, full size x–y, top z)."""
+    if isinstance(canopy, MeshCanopy):
+        return (canopy.center_W[:2], 2.1 * np.asarray(canopy.semi_axes[:2]),
+                canopy.origin_W[2] + canopy.bottom_z_C - 0.002)  # fmt: skip
+    a, b, _ = canopy.semi_axes
+    return canopy.center_W[:2], np.array([1.2 * a, 1.2 * b]), canopy.center_W[2]
+
+
+def add_canopy(scenario: Scenario, plant, p_WT0: np.ndarray) -> Canopy | None:
+    """Registers the scenario's canopy (an ellipsoid's upper half shows; the
+    lower half is inside the jig) on the world body, and the jig under it
+    (for the picture only: no collision; the metrics check the base's
+    clearance to it)."""
+    c = scenario.environment.canopy
+    canopy = place_canopy(scenario, p_WT0)
+    if canopy is None:
+        return None
+    if c.mesh:
+        shape = Mesh(str(resolve_mesh_path(c.mesh, "environment.canopy.mesh")))
+        X_WC = RigidTransform(canopy.origin_W)
+    else:
+        shape = Ellipsoid(*canopy.semi_axes)
+        X_WC = RigidTransform(canopy.center_W)
     plant.RegisterCollisionGeometry(
         plant.world_body(), X_WC, shape, c.name, _properties(c)
     )
     plant.RegisterVisualGeometry(
         plant.world_body(), X_WC, shape, c.name, np.array([0.75, 0.85, 0.95, 0.55])
     )
-    # The jig under it, to the floor: for the picture only (no collision).
-    _add_jig(scenario, plant, c, center[:2], (1.2 * a, 1.2 * b), center[2])
-    return Canopy(center, np.array([a, b, h]))
+    center_xy, size_xy, top_z = jig_box(canopy)
+    _add_jig(scenario, plant, c, center_xy, size_xy, top_z)
+    return canopy
 
 
 def _add_jig(scenario, plant, c, center_xy, size_xy, top_z) -> None:
@@ -300,31 +332,6 @@ def _add_jig(scenario, plant, c, center_xy, size_xy, top_z) -> None:
         plant.RegisterVisualGeometry(
             plant.world_body(), X_WJ, jig, f"{c.name}_jig", grey
         )
-
-
-def _add_mesh_canopy(scenario: Scenario, plant, p_WT0: np.ndarray):
-    """Registers ``environment.canopy.mesh`` (rigid hydroelastic, its frame C
-    with the world's axes) so that its surface over ``tool_over`` lies
-    ``gap_below_tool`` under the tool; returns its MeshCanopy, placed."""
-    c = scenario.environment.canopy
-    canopy_C = load_mesh_canopy(c.mesh, "environment.canopy.mesh")
-    x, y = c.tool_over
-    z_surface = float(canopy_C.height(x, y))
-    origin = np.array([p_WT0[0] - x, p_WT0[1] - y,
-                       p_WT0[2] - c.gap_below_tool - z_surface])  # fmt: skip
-    path = str(resolve_mesh_path(c.mesh, "environment.canopy.mesh"))
-    X_WC = RigidTransform(origin)
-    plant.RegisterCollisionGeometry(
-        plant.world_body(), X_WC, Mesh(path), c.name, _properties(c)
-    )
-    plant.RegisterVisualGeometry(
-        plant.world_body(), X_WC, Mesh(path), c.name,
-        np.array([0.75, 0.85, 0.95, 0.55]),
-    )  # fmt: skip
-    canopy = canopy_C.placed(origin)
-    _add_jig(scenario, plant, c, canopy.center_W[:2], 2.1 * canopy.semi_axes[:2],
-             origin[2] + canopy.bottom_z_C - 0.002)  # fmt: skip
-    return canopy
 
 
 def make_station(scenario: Scenario) -> Station:

@@ -11,6 +11,7 @@ from opspace.diagrams.stage import Plain, Section, Stage
 from opspace.diagrams.stages import (
     base,
     blended,
+    coverage,
     damped_least_squares,
     drake_diffik,
     faults,
@@ -27,6 +28,7 @@ from opspace.diagrams.stages import (
 #: Every stage, in the order they join the stack.
 STAGES = (
     references.STAGE,
+    coverage.STAGE,
     sensor_tare.STAGE,
     singularity_handler.STAGE,
     damped_least_squares.STAGE,

@@ -61,7 +61,8 @@ def test_coverage_by_slope_band_on_a_sphere():
     the projected circle of radius R sin θ, and the area up to θ is
     2π R² (1 − cos θ): a pad that covers the disk of radius R sin 30° covers
     the ≤ 30° band and none of the others; the grid's band areas match the
-    formula."""
+    formula. Under the pad is measured in space (the surface within its
+    radius of the contact point)."""
     sphere = Canopy(np.zeros(3), np.array([1.0, 1.0, 1.0]))
     spacing = 0.01
     X, Y, dA = sphere.area_grid(spacing)
@@ -71,7 +72,9 @@ def test_coverage_by_slope_band_on_a_sphere():
         exact = 2 * np.pi * (1 - np.cos(np.radians(theta)))
         assert area == pytest.approx(exact, rel=0.03)
     r = np.hypot(X, Y)
-    disk = r <= np.sin(np.radians(30)) - 0.02
+    # the pad (radius 0.02, measured on the surface) reaches 0.02 cos 30°
+    # beyond its centre seen from above, where the slope is 30°
+    disk = r <= np.sin(np.radians(30)) - 0.02 * np.cos(np.radians(30))
     points = np.vstack([X[disk], Y[disk], np.zeros(disk.sum())])
     bands = sphere.coverage_by_slope(points, pad_radius=0.02, spacing=spacing)
     assert bands["le30"] > 0.97
@@ -158,3 +161,15 @@ def test_tool_normal_angles_against_a_direct_computation():
     largest = mx.tool_normal_angle_max_deg(R_WT, normals, [1, 1, 0, 1])
     assert largest == pytest.approx(2.0)
     assert mx.tool_normal_angle_max_deg(R_WT, normals, [0, 0, 0, 1]) is None
+
+
+def test_the_pad_covers_its_own_area_on_a_slope_not_its_shadow():
+    """A pad of radius r on a 60° slope of a sphere covers about π r² of
+    surface (a cap of that radius), not the 2 π r² over the disk of radius r
+    seen from above (the figure before 2026-12-17)."""
+    sphere = Canopy(np.zeros(3), np.array([1.0, 1.0, 1.0]))
+    spacing, r = 0.002, 0.05
+    X, Y, dA = sphere.area_grid(spacing)
+    s60 = np.sin(np.radians(60))
+    share = sphere.coverage(np.array([[s60], [0.0], [0.5]]), r, spacing)
+    assert share * dA.sum() == pytest.approx(np.pi * r**2, rel=0.03)

@@ -1,0 +1,350 @@
+"""The whole-canopy coverage job (issue 26, item 1): the pad's path over
+the rows of :mod:`opspace.analysis.coverage_path` and the base's path along
+its lines and around the canopy's end, timed together.
+
+What the job knows is what a jig drawing gives: the canopy's outline seen
+from above. The height and the normal stay unknown (the controller's
+``surface_following`` puts the desired point on the pad's tangent plane;
+the force and moment laws find the surface). So the pad's reference is
+planar (x, y at the start's height) and its orientation is the start's,
+turned about the world's z where the base turns.
+
+The job, in order (every segment starts and ends at rest, its speed
+blended in and out over ``ramp_time`` by a quintic smoothstep):
+
+1. from the landing point to the first near-side row's start, the base
+   driving from its start to its near line (a y outside the outline by
+   the base's radius and ``base_clearance``);
+2. the near side's rows, back and forth (rim first, ridge last), stepping
+   across at the row ends; along a row the base follows the pad's x on
+   its line;
+3. the step onto the far side's first row (the row nearest the ridge)
+   and the **turn**: the pad stays there, in contact, while the base
+   drives round the canopy's nearer end to the far line, turning 180°
+   about the pad (the pad's heading turns with it, so that the arm keeps
+   its configuration);
+4. the far side's rows, ridge first, rim last.
+
+No lift-off: the path never jumps (a row's end is joined to the next
+row's start on the surface). The rows are spaced for the steepest slope
+to be covered without gaps (``steepest_slope_deg``): on a slope α the
+pad's swath seen from above is 2 r cos α wide, so the planner takes the
+pad's radius as r cos α (the height being unknown, a planner that wants
+no gaps there has to assume the slope).
+
+Kinematics here are plain functions of time: :class:`CoverageJob` gives the
+tool's reference (``evaluate(t)`` → ``TaskSample``) and the base's posture
+target (:meth:`CoverageJob.base_target` → (x, y, θ) and its rate).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
+from opspace.analysis.coverage_path import (
+    Row,
+    assign_rows,
+    footprint_outline,
+    plan_rows,
+)
+from opspace.analysis.trajectories import TaskSample
+
+__all__ = ["CoverageJob", "JobSettings", "Segment", "plan_job", "ramp_profile"]
+
+
+@dataclass(frozen=True)
+class JobSettings:
+    """The job's settings (the scenario's ``coverage:`` section)."""
+
+    start_time: float = 3.0  # [s] when the pad leaves the landing point
+    pad_radius: float = 0.045  # [m]
+    overlap: float = 0.2  # [-] of a swath's width, on the steepest slope
+    steepest_slope_deg: float = 60.0  # the rows are spaced for it
+    margin: float = 0.045  # [m] the outline shrunk by this for the rows
+    speed: float = 0.06  # [m/s] the pad's cruise speed
+    ramp_time: float = 1.0  # [s] each segment's speed blended in and out
+    base_radius: float = 0.315  # [m] the base's footprint (a disc)
+    base_clearance: float = 0.06  # [m] its lines outside the outline
+    turn_speed: float = 0.15  # [m/s] the base's speed round the end
+    reach: float = 1.0  # [m] the farthest row from a base line
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One piece of the job: the pad from ``pad_from`` to ``pad_to`` (x, y)
+    and the base from ``base_from`` to ``base_to`` (x, y, θ) in
+    ``duration`` from ``start``; ``kind`` "move", "row", "step" or "turn"
+    (the pad still, the base turning ``turn`` rad about it)."""
+
+    kind: str
+    start: float
+    duration: float
+    pad_from: np.ndarray
+    pad_to: np.ndarray
+    base_from: np.ndarray
+    base_to: np.ndarray
+    heading_from: float = 0.0  # the pad's heading turned so far [rad]
+    turn: float = 0.0  # [rad], for kind "turn"
+
+    @property
+    def end(self) -> float:
+        return self.start + self.duration
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(self.pad_to - self.pad_from))
+
+
+def ramp_profile(t: float, length: float, duration: float,
+                 ramp: float) -> tuple[float, float, float]:  # fmt: skip
+    """(s, ṡ, s̈) of a rest-to-rest move over ``length`` in ``duration``:
+    the speed blended in over ``ramp`` by the quintic smoothstep h(τ) =
+    10τ³ − 15τ⁴ + 6τ⁵, cruising at v, blended out; v = length /
+    (duration − ramp) (each ramp covers v ramp / 2). Clamped outside
+    [0, duration]."""
+    if t <= 0.0 or length == 0.0:
+        return 0.0, 0.0, 0.0
+    if t >= duration:
+        return length, 0.0, 0.0
+    v = length / (duration - ramp)
+
+    def up(tau):  # distance, speed, acceleration of the ramp up at τ
+        return (ramp * v * tau**4 * (2.5 - 3.0 * tau + tau**2),
+                v * tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2),
+                v / ramp * 30.0 * tau**2 * (1.0 - tau) ** 2)  # fmt: skip
+
+    if t < ramp:
+        return up(t / ramp)
+    if t > duration - ramp:
+        s, ds, dds = up((duration - t) / ramp)
+        return length - s, ds, -dds
+    return v * ramp / 2 + v * (t - ramp), v, 0.0
+
+
+def _duration(length: float, speed: float, ramp: float) -> float:
+    """A move's time at cruise ``speed`` (at least two ramps: a short move
+    is all ramp)."""
+    return max(length / speed + ramp, 2.0 * ramp)
+
+
+def _rz(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+class CoverageJob:
+    """The job's segments and the references they make (see the module
+    docstring). ``evaluate(t)`` is the tool's reference (a TaskSample, z at
+    the start's height: the surface reference lifts it onto the pad's
+    tangent plane); :meth:`base_target` the base's."""
+
+    def __init__(self, segments: list[Segment], X_WT0: RigidTransform,
+                 rows_near: list[Row], rows_far: list[Row],
+                 base_lines: tuple[float, float], ramp: float):  # fmt: skip
+        self.segments = segments
+        self.ramp = ramp
+        self.X_WT0 = X_WT0
+        self.rows_near, self.rows_far = rows_near, rows_far
+        self.base_lines = base_lines
+        self._starts = np.array([s.start for s in segments])
+        self.path_length = float(sum(s.length for s in segments))
+
+    @property
+    def start_time(self) -> float:
+        return self.segments[0].start
+
+    @property
+    def end_time(self) -> float:
+        return self.segments[-1].end
+
+    def segment_at(self, t: float) -> tuple[Segment, float]:
+        """The segment under way at t and the time into it."""
+        k = int(np.searchsorted(self._starts, t, side="right")) - 1
+        segment = self.segments[max(k, 0)]
+        return segment, t - segment.start
+
+    def _profile(self, segment: Segment, tau: float, ramp: float):
+        length = segment.length if segment.kind != "turn" else abs(segment.turn)
+        s, ds, dds = ramp_profile(tau, length, segment.duration, ramp)
+        if length == 0.0:
+            return 0.0, 0.0, 0.0
+        return s / length, ds / length, dds / length
+
+    def _state(self, t: float):
+        """(pad xy, its rate, its acceleration; heading, rate, acceleration;
+        base (x, y, θ), its rate)."""
+        segment, tau = self.segment_at(t)
+        ramp = min(self.ramp, segment.duration / 2)
+        u, du, ddu = self._profile(segment, tau, ramp)
+        if segment.kind == "turn":
+            phi, dphi, ddphi = segment.turn * u, segment.turn * du, segment.turn * ddu
+            pad = segment.pad_from
+            r0 = segment.base_from[:2] - pad
+            rho0 = float(np.linalg.norm(r0))
+            e0 = r0 / rho0
+            rho1 = float(np.linalg.norm(segment.base_to[:2] - pad))
+            rho, drho = rho0 + u * (rho1 - rho0), du * (rho1 - rho0)
+            R = _rz(phi)
+            dR = np.array([[-np.sin(phi), -np.cos(phi)], [np.cos(phi), -np.sin(phi)]])
+            base = np.array([*(pad + rho * R @ e0), segment.base_from[2] + phi])
+            dbase = np.array([*(drho * R @ e0 + rho * dphi * dR @ e0), dphi])
+            zero = np.zeros(2)
+            heading = (segment.heading_from + phi, dphi, ddphi)
+            return pad, zero, zero, heading, base, dbase
+        d = segment.pad_to - segment.pad_from
+        pad = segment.pad_from + u * d
+        db = segment.base_to - segment.base_from
+        heading = (segment.heading_from, 0.0, 0.0)
+        return (pad, du * d, ddu * d, heading, segment.base_from + u * db, du * db)
+
+    def evaluate(self, t: float) -> TaskSample:
+        """The tool's reference at t."""
+        pad, dpad, ddpad, (phi, dphi, ddphi), _, _ = self._state(t)
+        p0 = self.X_WT0.translation()
+        R = RotationMatrix.MakeZRotation(phi) @ self.X_WT0.rotation()
+        V = np.array([dpad[0], dpad[1], 0.0, 0.0, 0.0, dphi])
+        A = np.array([ddpad[0], ddpad[1], 0.0, 0.0, 0.0, ddphi])
+        return TaskSample(RigidTransform(R, [pad[0], pad[1], p0[2]]), V, A)
+
+    def base_target(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """The base's (x, y, θ) target at t and its rate."""
+        *_, base, dbase = self._state(t)
+        return base, dbase
+
+    def progress(self, t: float) -> float:
+        """The share of the job's time done at t."""
+        total = self.end_time - self.start_time
+        return float(np.clip((t - self.start_time) / total, 0.0, 1.0))
+
+
+def _line(rows: list[Row], reverse: bool) -> list[Row]:
+    return sorted(rows, key=lambda row: row.y, reverse=reverse)
+
+
+def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
+             settings: JobSettings) -> CoverageJob:  # fmt: skip
+    """The job over ``canopy``'s outline (all it reads of the canopy: its
+    ``height`` only says where the footprint is) from the tool's start pose
+    X_WT0 and the base's start (x, y, θ): see the module docstring. Raises
+    ValueError naming the setting where no job fits (no rows; a row out
+    of the base lines' ``reach``)."""
+    s = settings
+    outline = footprint_outline(canopy)
+    r_eff = s.pad_radius * np.cos(np.radians(s.steepest_slope_deg))
+    rows = plan_rows(outline, r_eff, s.overlap, margin=s.margin)
+    if len(rows) < 2:
+        raise ValueError(
+            "coverage: fewer than two rows fit the outline shrunk by margin "
+            f"{s.margin:g} m"
+        )
+    y_low, y_high = outline[:, 1].min(), outline[:, 1].max()
+    offset = s.base_radius + s.base_clearance
+    lines = (y_low - offset, y_high + offset)
+    p0 = X_WT0.translation()[:2]
+    # the near side is the start's side
+    near_first = abs(lines[0] - base0[1]) <= abs(lines[1] - base0[1])
+    if not near_first:
+        lines = lines[::-1]
+    (near, far), unreachable = assign_rows(rows, lines, s.reach)
+    if unreachable:
+        raise ValueError(
+            f"coverage.reach: {len(unreachable)} rows lie farther than "
+            f"{s.reach:g} m from both base lines (y = {lines[0]:.3f}, "
+            f"{lines[1]:.3f} m)"
+        )
+    if not near or not far:
+        raise ValueError("coverage: the rows do not reach both sides of the canopy")
+    # near side: the rim (farthest from the ridge, i.e. nearest its line) first
+    towards_far = lines[1] > lines[0]
+    near = _line(near, reverse=not towards_far)
+    far = _line(far, reverse=not towards_far)
+    segments: list[Segment] = []
+    t = s.start_time
+    ramp = s.ramp_time
+
+    def add(kind, pad_to, base_to, **extra):
+        nonlocal t
+        pad_from = segments[-1].pad_to if segments else p0
+        base_from = segments[-1].base_to if segments else np.asarray(base0, float)
+        heading = segments[-1].heading_from + segments[-1].turn if segments else 0.0
+        length = float(np.linalg.norm(np.asarray(pad_to) - pad_from))
+        if kind == "turn":
+            arc = abs(extra["turn"]) * float(np.linalg.norm(base_from[:2] - pad_from))
+            duration = _duration(arc, s.turn_speed, ramp)
+        else:
+            duration = _duration(max(length, 1e-9), s.speed, ramp)
+            if kind == "move":  # the base's own way to its line
+                way = np.asarray(base_to)[:2] - base_from[:2]
+                base_way = float(np.linalg.norm(way))
+                duration = max(duration, _duration(base_way, s.turn_speed, ramp))
+        segments.append(Segment(
+            kind, t, duration, np.asarray(pad_from, float), np.asarray(pad_to, float),
+            base_from, np.asarray(base_to, float), heading, **extra,
+        ))  # fmt: skip
+        t += duration
+
+    dx = float(base0[0] - p0[0])  # the base's x off the pad's, kept on a side
+    theta = float(base0[2])
+    for side, rows_side, line in ((0, near, lines[0]), (1, far, lines[1])):
+        if side == 1:
+            # the turn about the pad (still on the last near row's end)
+            # after a step onto the far side's first row at the same x
+            first = rows_side[0]
+            x_turn = segments[-1].pad_to[0]
+            x_turn = float(np.clip(x_turn, min(first.x_start, first.x_end),
+                                   max(first.x_start, first.x_end)))  # fmt: skip
+            pad = np.array([x_turn, first.y])
+            add("step", pad, segments[-1].base_to)
+            centre_x = float(canopy.center_W[0])
+            direction = 1.0 if x_turn >= centre_x else -1.0
+            # end of the turn: the base mirrored about the pad onto the far line
+            base_from = segments[-1].base_to
+            r0 = base_from[:2] - pad
+            e0 = r0 / np.linalg.norm(r0)
+            rho1 = (pad[1] - line) / e0[1]
+            base_end = np.array([*(pad - rho1 * e0), base_from[2] + direction * np.pi])
+            add("turn", pad, base_end, turn=direction * np.pi)
+            dx = float(base_end[0] - pad[0])
+            theta = float(base_end[2])
+        for k, row in enumerate(rows_side):
+            a, b = sorted((row.x_start, row.x_end))
+            here = segments[-1].pad_to[0] if segments else p0[0]
+            if abs(here - b) < abs(here - a):
+                a, b = b, a
+            start = np.array([a, row.y])
+            if not (side == 1 and k == 0):  # the far side's first: at its start
+                kind = "move" if not segments else "step"
+                add(kind, start, np.array([a + dx, line, theta]))
+            else:
+                start = segments[-1].pad_to
+                a = start[0]
+            add("row", np.array([b, row.y]), np.array([b + dx, line, theta]))
+    return CoverageJob(segments, X_WT0, near, far, lines, ramp)
+
+
+def base_clearance(base_xy, base_radius: float, canopy, jig_center,
+                   jig_size) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """The base's clearance (a disc of ``base_radius`` at each of
+    ``base_xy``, 2 × N) in the world's x–y: (to the jig's box, to the
+    canopy's outline) [m], negative where the disc overlaps it (inside the
+    outline counts as overlap: the arm's column stands under the canopy's
+    rim there)."""
+    from matplotlib.path import Path
+
+    xy = np.asarray(base_xy, float).reshape(2, -1).T
+    half = np.asarray(jig_size, float) / 2
+    d = np.abs(xy - np.asarray(jig_center, float)) - half
+    outside = np.linalg.norm(np.maximum(d, 0.0), axis=1)
+    jig = np.where((d <= 0).all(axis=1), np.max(d, axis=1), outside) - base_radius
+    outline = footprint_outline(canopy)
+    a, ab = outline, np.roll(outline, -1, axis=0) - outline
+    edge = np.empty(len(xy))
+    for k in range(0, len(xy), 2000):  # in chunks: N × edges × 2 at once
+        p = xy[k : k + 2000, None] - a
+        t = np.clip(np.einsum("nkd,kd->nk", p, ab) / (ab * ab).sum(1), 0.0, 1.0)
+        edge[k : k + 2000] = np.linalg.norm(p - t[..., None] * ab, axis=2).min(axis=1)
+    inside = Path(outline).contains_points(xy)
+    return jig, np.where(inside, -edge, edge) - base_radius

@@ -1,0 +1,114 @@
+"""The whole-canopy job's plan (analysis/coverage_job.py): its references
+are smooth and consistent (finite differences), the base keeps to its
+lines and clear of the canopy, the turn takes it to the far line round the
+nearer end, and the clearance figure against hand-computed cases."""
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from opspace.analysis.canopy import Canopy
+from opspace.analysis.coverage_job import (
+    JobSettings,
+    base_clearance,
+    plan_job,
+    ramp_profile,
+)
+
+CANOPY = Canopy(np.array([0.75, 1.07, 0.92]), np.array([1.2, 0.45, 0.35]))
+X_WT0 = RigidTransform([-0.15, 0.87, 1.12])
+BASE0 = np.array([0.0, 0.0, np.pi / 2])
+
+
+@pytest.fixture(scope="module")
+def job():
+    # few rows (spaced for a flat surface, the outline shrunk by 0.25 m)
+    settings = JobSettings(margin=0.25, steepest_slope_deg=0.0, overlap=0.0,
+                           speed=0.1)  # fmt: skip
+    return plan_job(CANOPY, X_WT0, BASE0, settings)
+
+
+def test_ramp_profile_is_rest_to_rest_and_its_derivatives_are_its_own():
+    length, duration, ramp = 1.3, 15.0, 1.0
+    t = np.linspace(-0.5, duration + 0.5, 40001)
+    s, ds, dds = np.array([ramp_profile(x, length, duration, ramp) for x in t]).T
+    assert s[0] == 0 and s[-1] == pytest.approx(length, abs=1e-12)
+    assert ds[0] == ds[-1] == 0 and np.all(np.diff(s) >= -1e-15)
+    h = t[1] - t[0]
+    assert np.max(np.abs(np.gradient(s, h) - ds)) < 1e-4
+    assert np.max(np.abs(np.gradient(ds, h) - dds)) < 1e-3
+    # the cruise speed: length / (duration − ramp)
+    assert ds.max() == pytest.approx(length / (duration - ramp), rel=1e-9)
+
+
+def test_references_are_continuous_and_differentiate_to_their_rates(job):
+    t = np.arange(0.0, job.end_time + 1.0, 0.004)
+    samples = [job.evaluate(x) for x in t]
+    p = np.array([s.X_WT.translation() for s in samples])
+    v = np.array([s.V_WT_W for s in samples])
+    base = np.array([job.base_target(x)[0] for x in t])
+    rate = np.array([job.base_target(x)[1] for x in t])
+    h = t[1] - t[0]
+    assert np.max(np.abs(np.gradient(p[:, :2], h, axis=0) - v[:, :2])) < 2e-4
+    assert np.max(np.abs(np.gradient(base, h, axis=0) - rate)) < 1e-3
+    assert np.max(np.abs(np.diff(p, axis=0))) <= 0.1 * h * 1.01  # ≤ the speed
+    assert np.all(p[:, 2] == X_WT0.translation()[2])  # planar: height unknown
+
+
+def test_base_keeps_its_line_on_rows_and_turns_to_the_far_line(job):
+    near, far = job.base_lines
+    assert near < CANOPY.center_W[1] - 0.45 - 0.315  # outside, its side
+    assert far > CANOPY.center_W[1] + 0.45 + 0.315
+    turns = [s for s in job.segments if s.kind == "turn"]
+    assert len(turns) == 1
+    turn = turns[0]
+    for s in job.segments:
+        if s.kind == "row":
+            line = near if s.start < turn.start else far
+            assert s.base_from[1] == pytest.approx(line)
+            assert s.base_to[1] == pytest.approx(line)
+            # the base's x follows the pad's
+            assert s.base_to[0] - s.base_from[0] == pytest.approx(
+                s.pad_to[0] - s.pad_from[0]
+            )
+    assert turn.base_to[1] == pytest.approx(far)
+    assert abs(turn.turn) == pytest.approx(np.pi)
+    # the pad still through the turn; its heading turns with the base
+    mid = turn.start + turn.duration / 2
+    assert np.allclose(job.evaluate(mid).X_WT.translation()[:2], turn.pad_from)
+    end = job.evaluate(turn.end + 1e-6).X_WT.rotation().matrix()
+    assert np.allclose(end[:2, :2], -np.eye(2), atol=1e-6)
+
+
+def test_planned_base_path_clears_the_canopy_and_its_jig(job):
+    t = np.arange(0.0, job.end_time, 0.05)
+    xy = np.array([job.base_target(x)[0][:2] for x in t]).T
+    jig, outline = base_clearance(xy, 0.315, CANOPY, CANOPY.center_W[:2],
+                                  [1.44, 0.54])  # fmt: skip
+    assert jig.min() > 0.0 and outline.min() > 0.0
+
+
+def test_every_row_is_polished_once(job):
+    rows = [s for s in job.segments if s.kind == "row"]
+    assert len(rows) == len(job.rows_near) + len(job.rows_far)
+    planned = sorted(r.y for r in job.rows_near + job.rows_far)
+    assert sorted(s.pad_to[1] for s in rows) == pytest.approx(planned)
+
+
+def test_base_clearance_hand_computed():
+    circle = Canopy(np.array([0.0, 0.0, 0.0]), np.array([1.0, 1.0, 0.5]))
+    xy = np.array([[3.0, 0.0, 0.0, 1.2], [0.0, 0.0, -2.0, 0.0]])
+    jig, outline = base_clearance(xy, 0.3, circle, [0.0, 0.0], [1.0, 0.6])
+    # to the box (half 0.5 × 0.3): 2.5 − 0.3; inside: −(0.3) − 0.3; 1.7 − 0.3;
+    # 0.7 − 0.3
+    assert jig == pytest.approx([2.2, -0.6, 1.4, 0.4], abs=1e-9)
+    # to the unit circle (its outline a 360-gon, 2 mm steps): 2 − 0.3,
+    # inside 1 deep, 1 − 0.3, 0.2 − 0.3
+    assert outline == pytest.approx([1.7, -1.3, 0.7, -0.1], abs=3e-3)
+
+
+def test_no_rows_and_out_of_reach_are_errors_naming_the_setting():
+    with pytest.raises(ValueError, match="margin"):
+        plan_job(CANOPY, X_WT0, BASE0, JobSettings(margin=0.5))
+    with pytest.raises(ValueError, match="coverage.reach"):
+        plan_job(CANOPY, X_WT0, BASE0, JobSettings(reach=0.5))
