@@ -17,7 +17,8 @@ blended in and out over ``ramp_time`` by a quintic smoothstep):
    the base's radius and ``base_clearance``);
 2. the near side's rows, back and forth (rim first, ridge last), stepping
    across at the row ends; along a row the base follows the pad's x on
-   its line;
+   its line, or farther back where the row is nearer the line than
+   ``preferred_reach``;
 3. the step onto the far side's first row (the row nearest the ridge)
    and the **turn**: the pad stays there, in contact, while the base
    drives round the canopy's nearer end to the far line, turning 180°
@@ -70,14 +71,35 @@ class JobSettings:
     base_clearance: float = 0.06  # [m] its lines outside the outline
     turn_speed: float = 0.15  # [m/s] the base's speed round the end
     reach: float = 1.0  # [m] the farthest row from a base line
+    # [m] the base keeps at least this far (in y) from the row the pad is
+    # on: back from its line for the rows near it (the arm folded close to
+    # the base turns its wrist straight or its elbow in)
+    preferred_reach: float = 0.9
+    # A re-tare at the first row end after every ``retare_interval`` [s] (0:
+    # none): the pad lifts off (the force reference −lift_force for
+    # lift_time), the reading is zeroed in free air (tare_time, the
+    # reference zero), the pad lands again (land_force for land_time) and
+    # presses (settle_time after the ramp) before it goes on; the base and
+    # the pad's x–y still meanwhile. force_ramp_time: the scenario's force
+    # ramp (each step blended over it); period: the control period.
+    retare_interval: float = 0.0
+    lift_force: float = 2.0  # [N]
+    lift_time: float = 1.5  # [s]
+    tare_time: float = 0.5  # [s]
+    land_force: float = 1.0  # [N]
+    land_time: float = 4.0  # [s]
+    settle_time: float = 2.0  # [s]
+    force_ramp_time: float = 1.0  # [s]
+    period: float = 0.002  # [s]
 
 
 @dataclass(frozen=True)
 class Segment:
     """One piece of the job: the pad from ``pad_from`` to ``pad_to`` (x, y)
     and the base from ``base_from`` to ``base_to`` (x, y, θ) in
-    ``duration`` from ``start``; ``kind`` "move", "row", "step" or "turn"
-    (the pad still, the base turning ``turn`` rad about it)."""
+    ``duration`` from ``start``; ``kind`` "move", "row", "step", "turn"
+    (the pad still, the base turning ``turn`` rad about it) or "retare"
+    (both still: a lift-off, a tare in free air and a landing)."""
 
     kind: str
     start: float
@@ -143,9 +165,11 @@ class CoverageJob:
 
     def __init__(self, segments: list[Segment], X_WT0: RigidTransform,
                  rows_near: list[Row], rows_far: list[Row],
-                 base_lines: tuple[float, float], ramp: float):  # fmt: skip
+                 base_lines: tuple[float, float], ramp: float,
+                 settings: JobSettings | None = None):  # fmt: skip
         self.segments = segments
         self.ramp = ramp
+        self.settings = settings or JobSettings()
         self.X_WT0 = X_WT0
         self.rows_near, self.rows_far = rows_near, rows_far
         self.base_lines = base_lines
@@ -214,10 +238,55 @@ class CoverageJob:
         *_, base, dbase = self._state(t)
         return base, dbase
 
+    @property
+    def retares(self) -> list[float]:
+        """When each re-tare segment starts [s]."""
+        return [s.start for s in self.segments if s.kind == "retare"]
+
+    def _retare_times(self, t_r: float):
+        """(lift, zero, window start, land, press) times of the re-tare at
+        t_r (see JobSettings)."""
+        s = self.settings
+        R, T = s.force_ramp_time, s.period
+        zero = t_r + R + s.lift_time
+        window = zero + R + T
+        land = window + s.tare_time + T
+        return t_r, zero, window, land, land + s.land_time
+
+    def force_steps(self, steps) -> list:
+        """The scenario's force schedule ``steps`` [(t, wrench)] with each
+        re-tare's steps after it (the press: the schedule's last wrench)."""
+        s = self.settings
+        out = [(float(t), list(w)) for t, w in steps]
+        press = np.asarray(out[-1][1], float)
+        unit = press / max(np.linalg.norm(press), 1e-12)
+        for t_r in self.retares:
+            lift, zero, _, land, again = self._retare_times(t_r)
+            out += [(lift, list(-s.lift_force * unit)), (zero, [0.0] * 6),
+                    (land, list(s.land_force * unit)),
+                    (again, list(press))]  # fmt: skip
+        return out
+
+    def tare_windows(self) -> list[tuple[float, float]]:
+        """(start, duration) of each re-tare's window in free air."""
+        return [(self._retare_times(t)[2], self.settings.tare_time)
+                for t in self.retares]  # fmt: skip
+
     def progress(self, t: float) -> float:
         """The share of the job's time done at t."""
         total = self.end_time - self.start_time
         return float(np.clip((t - self.start_time) / total, 0.0, 1.0))
+
+    def path_done(self, t: float) -> float:
+        """The share of the pad's planned path length behind it at t."""
+        if self.path_length == 0.0:
+            return 1.0
+        done = sum(s.length for s in self.segments if s.end <= t)
+        segment, tau = self.segment_at(t)
+        if segment.end > t and segment.kind != "turn":
+            ramp = min(self.ramp, segment.duration / 2)
+            done += ramp_profile(tau, segment.length, segment.duration, ramp)[0]
+        return float(min(done / self.path_length, 1.0))
 
 
 def _line(rows: list[Row], reverse: bool) -> list[Row]:
@@ -274,6 +343,10 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
         if kind == "turn":
             arc = abs(extra["turn"]) * float(np.linalg.norm(base_from[:2] - pad_from))
             duration = _duration(arc, s.turn_speed, ramp)
+        elif kind == "retare":
+            R = s.force_ramp_time
+            duration = (3 * R + s.lift_time + s.tare_time + 2 * s.period
+                        + s.land_time + s.settle_time)  # fmt: skip
         else:
             duration = _duration(max(length, 1e-9), s.speed, ramp)
             if kind == "move":  # the base's own way to its line
@@ -286,6 +359,7 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
         ))  # fmt: skip
         t += duration
 
+    last_tare = 0.0  # the scenario's own tare: before the landing
     dx = float(base0[0] - p0[0])  # the base's x off the pad's, kept on a side
     theta = float(base0[2])
     for side, rows_side, line in ((0, near, lines[0]), (1, far, lines[1])):
@@ -304,12 +378,18 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
             base_from = segments[-1].base_to
             r0 = base_from[:2] - pad
             e0 = r0 / np.linalg.norm(r0)
-            rho1 = (pad[1] - line) / e0[1]
+            # onto its line, or back from it by the preferred reach
+            base_y = pad[1] + np.sign(line - pad[1]) * max(s.preferred_reach,
+                                                           abs(line - pad[1]))
+            rho1 = (pad[1] - base_y) / e0[1]
             base_end = np.array([*(pad - rho1 * e0), base_from[2] + direction * np.pi])
             add("turn", pad, base_end, turn=direction * np.pi)
             dx = float(base_end[0] - pad[0])
             theta = float(base_end[2])
+        sign = 1.0 if rows_side[0].y > line else -1.0
         for k, row in enumerate(rows_side):
+            distance = max(s.preferred_reach, abs(row.y - line))
+            base_y = row.y - sign * distance
             a, b = sorted((row.x_start, row.x_end))
             here = segments[-1].pad_to[0] if segments else p0[0]
             if abs(here - b) < abs(here - a):
@@ -317,12 +397,16 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
             start = np.array([a, row.y])
             if not (side == 1 and k == 0):  # the far side's first: at its start
                 kind = "move" if not segments else "step"
-                add(kind, start, np.array([a + dx, line, theta]))
+                add(kind, start, np.array([a + dx, base_y, theta]))
             else:
                 start = segments[-1].pad_to
                 a = start[0]
-            add("row", np.array([b, row.y]), np.array([b + dx, line, theta]))
-    return CoverageJob(segments, X_WT0, near, far, lines, ramp)
+            add("row", np.array([b, row.y]), np.array([b + dx, base_y, theta]))
+            due = s.retare_interval > 0 and t - last_tare >= s.retare_interval
+            if due and not (side == 1 and k == len(rows_side) - 1):
+                add("retare", segments[-1].pad_to, segments[-1].base_to)
+                last_tare = segments[-1].start
+    return CoverageJob(segments, X_WT0, near, far, lines, ramp, s)
 
 
 def base_clearance(base_xy, base_radius: float, canopy, jig_center,

@@ -105,6 +105,40 @@ def settled_mask(t, change_times, first_contact, settle_time) -> np.ndarray:
     return mask
 
 
+def planned_pressing(F_d) -> np.ndarray:
+    """Where the force reference ``F_d`` (N samples, along the pressing
+    axis) asks the pad to press: F_d > 0, less a planned lift-off's ramp
+    down (the samples over which F_d falls, without rising, to zero or
+    below: the pad may leave the surface before the reference reaches
+    zero)."""
+    F_d = np.asarray(F_d, float)
+    pressing = F_d > 0
+    for k in np.flatnonzero(~pressing[1:] & pressing[:-1]) + 1:
+        j = k - 1  # back over the ramp down: each sample below the one before
+        while j > 0 and F_d[j - 1] > F_d[j]:
+            pressing[j] = False
+            j -= 1
+    return pressing
+
+
+def landing_settled_mask(t, pressing, in_contact, settle_time) -> np.ndarray:
+    """True where the pad is meant to press and has settled: in each run of
+    ``pressing`` samples (the force reference pushing; between them the
+    planned free air of a lift-off and its re-tare), from the first sample
+    in contact plus ``settle_time`` to the run's end. With one landing and
+    the reference pushing from then on: t ≥ first contact + settle_time."""
+    t, pressing = np.asarray(t, float), np.asarray(pressing, bool)
+    in_contact = np.asarray(in_contact, bool)
+    mask = np.zeros(t.shape, dtype=bool)
+    edges = np.flatnonzero(np.diff(np.r_[0, pressing.astype(int), 0]))
+    for start, end in zip(edges[::2], edges[1::2], strict=True):
+        touching = np.flatnonzero(in_contact[start:end])
+        if touching.size:
+            landed = t[start + touching[0]]
+            mask[start:end] = t[start:end] >= landed + settle_time
+    return mask
+
+
 def force_figures(
     t,
     f_contact_T,
@@ -147,7 +181,14 @@ def force_figures(
     mask = settled_mask(t, changes, first, settle_time)
     error = np.abs(F_desired_T[axes] - f_contact_T[axes]).max(axis=0)
     after = t >= first
-    lost = bool(np.any(~in_contact[t >= first + settle_time]))
+    # lost: off the surface where it was meant to press and had settled
+    # (not in a planned lift-off: the reference not pushing along any axis)
+    pressing = np.zeros(t.shape, dtype=bool)
+    for axis in axes:
+        pressing |= planned_pressing(F_desired_T[axis])
+    pressing[: int(np.argmax(in_contact))] = True  # before the first contact
+    lost = bool(np.any(~in_contact[landing_settled_mask(t, pressing, in_contact,
+                                                        settle_time)]))  # fmt: skip
     out.update(
         first_contact_s=first,
         contact_lost=lost,

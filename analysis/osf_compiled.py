@@ -107,6 +107,12 @@ def task_commands(q, v, J, p_WT, R_WT, p_d, R_d, V_d, A_d, F_S, F_d_T,
         I_new += period * e_int
         for i in range(6):
             I_new[i] = min(max(I_new[i], -limit[i]), limit[i])
+    pushing = False  # a force axis asks a force into the surface (F_d > 0)
+    for i in range(3):
+        if force_axes[i] > 0 and F_d_T[i] > 0:
+            pushing = True
+    if not pushing:  # a planned lift-off or free air: the integral cleared
+        I_new[:] = 0.0
     V_T = tmv(R6, V_WT)
     f_force = force_kp * e_f + force_ki * I_new
     f_force -= force_kv * V_T

@@ -249,6 +249,12 @@ def task_commands(q, v, J, p_WT, R_WT, p_d, R_d, V_d, A_d, F_S, F_d_T,
         integrate=bool(f_c @ f_c > integral_threshold**2 and not saturated_before),
         dropped_T=dropped_T if has_drop else None, weight=drop_weight, force_axes=fa,
     )  # fmt: skip
+    if not np.any((fa[:3] > 0) & (F_d_T[:3] > 0)):
+        # nothing asked into the surface (a planned lift-off, free air): the
+        # integral cleared, so that what it held in contact (the moments
+        # against friction, the force's offset) does not turn and push the
+        # tool in free air
+        I_new[:] = 0.0
     f_force_T = force_command(e_f_T, I_new, R6.T @ V_WT, force_kp, force_ki,
                               force_kv)  # fmt: skip
     gains = ContactHoldGains(

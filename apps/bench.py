@@ -205,10 +205,10 @@ def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
         report["methods"] = bench_methods()
     if scenarios:
         report["scenarios"] = bench_scenarios(
-            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_polishing": 4.0}
+            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_strip": 4.0}
         )
         report["cost_map"] = bench_cost_map(
-            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_polishing": 4.0}
+            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_strip": 4.0}
         )
     if sweep:
         report["sweep"] = bench_sweep()
@@ -273,7 +273,7 @@ def long_run_statistics(log: dict, metrics: dict, window: float = 60.0) -> dict:
 
 def bench_long(duration: float = 600.0, log_period: float = 0.01,
                out: str = "runs/bench_long") -> dict:  # fmt: skip
-    """A long polishing run in a child process: canopy_polishing for
+    """A long polishing run in a child process: canopy_strip for
     ``duration`` s with the sweep in place (its drift along the canopy
     off, so that the first and the last minute polish under the same
     conditions; the canopy placed so that it polishes 10 cm nearer its
@@ -290,7 +290,7 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
     if folder.exists():
         shutil.rmtree(folder)
     command = [
-        sys.executable, "-m", "opspace.apps", "run", "canopy_polishing",
+        sys.executable, "-m", "opspace.apps", "run", "canopy_strip",
         "--duration", str(duration), "--no-replay", "--out", str(folder),
         "--scenario_text",
         f"{{log_period: {log_period}, trajectory: {{velocity: [0.0, 0.0, 0.0]}}, "
@@ -315,7 +315,7 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
     metrics = json.loads((folder / "metrics.json").read_text())
     with np.load(folder / "log.npz") as data:
         log = {k: data[k] for k in data.files}
-    report = {"scenario": "canopy_polishing (sweep in place)",
+    report = {"scenario": "canopy_strip (sweep in place)",
               "simulated_s": duration, "log_period_s": log_period,
               "out": str(folder), "peak_rss_MB": peak_kb / 1024.0,
               "wall_s": wall,
@@ -429,7 +429,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     parser.add_argument(
         "--long", type=float, metavar="SECONDS", default=None, nargs="+",
-        help="also run canopy_polishing this long (e.g. 600; several: a "
+        help="also run canopy_strip this long (e.g. 600; several: a "
         "cost-growth table, e.g. 10 60 600), each in a child process: wall "
         "time, peak RSS, force statistics of its first and last minute",
     )  # fmt: skip

@@ -1,6 +1,7 @@
 """What a canopy run's progress line adds (``opspace run`` on a scenario
-with a canopy): the share of the canopy polished so far and the share of
-the settled contact time in the force band so far, from the station's
+with a canopy): the share of the coverage job's path behind the pad (a
+scenario with ``coverage:``), the share of the canopy polished so far and
+the share of the settled contact time in the force band so far, from the station's
 ports at every control tick (the monitor's glue over
 ``opspace.analysis.canopy.RunningCoverage``)."""
 
@@ -38,10 +39,15 @@ class CanopyProgress:
         self._period, self._next = scenario.task.period, 0.0
         self._first = None
         self._settled = self._in_band = 0
+        self._job, self._t = None, 0.0
+        if getattr(scenario, "coverage", None) is not None:
+            from opspace.diagrams.stages.coverage import plan_for
+
+            self._job = plan_for(scenario, station.X_WT0, station.q0, plant)
 
     def observe(self, root_context) -> None:
         """Once per control tick: the contact, the pad's point, the force."""
-        t = root_context.get_time()
+        t = self._t = root_context.get_time()
         if t < self._next - 1e-9:
             return
         self._next = (round(t / self._period) + 1) * self._period
@@ -63,8 +69,12 @@ class CanopyProgress:
                 self._in_band += error <= self._m.force_band
 
     def text(self) -> str:
-        """', coverage 12.3 %, in band 99.9 %' (the band's share once settled)."""
-        text = f", coverage {100 * self._coverage.fraction:.1f} %"
+        """', path 40 %, coverage 12.3 %, in band 99.9 %' (the path with a
+        coverage job; the band's share once settled)."""
+        text = ""
+        if self._job is not None:
+            text += f", path {100 * self._job.path_done(self._t):.0f} %"
+        text += f", coverage {100 * self._coverage.fraction:.1f} %"
         if self._settled:
             share = 100 * self._in_band / self._settled
             text += f", force in ±{self._m.force_band:g} N {share:.1f} %"

@@ -32,9 +32,10 @@ def method_text(method: str) -> str:
 def live_scenario(name: str | None, method: str = "plain"):
     """The scenario of a session: ``name`` (default: the PUMA alone at its
     home pose, no contact) with its reference steered (``!Steered``), its
-    force held at the value its schedule ends on (``!Held``), its own
-    handling (handler, virtual joints, method) replaced by ``method``'s
-    settings, and a duration that does not end the session."""
+    force held at the value its schedule ends on (``!Held``), its coverage
+    job (if any) off, its own handling (handler, virtual joints, method)
+    replaced by ``method``'s settings, and a duration that does not end the
+    session."""
     from opspace.diagrams.scenario import load_scenario
 
     base = load_scenario(name or "free_motion")
@@ -52,6 +53,10 @@ def live_scenario(name: str | None, method: str = "plain"):
         f"force: !Held {{wrench: {wrench}}}\n"
         "singularity_handler: null\nvirtual_joints: null\nhandling: !Plain {}\n"
     )
+    if base.coverage is not None:
+        # the steered target replaces the coverage job's path (the base
+        # then held where it starts by the posture)
+        text += "coverage: null\n"
     if base.tare is not None:
         # The force is held from the first tick: there is no free-air window
         # to tare in, so a session's sensor has its noise but no offset.

@@ -234,3 +234,35 @@ def plot_blend_weights(out: Path, t, alpha, title) -> Path:
     ax.legend(loc="lower left", fontsize=8, ncol=6)
     ax.grid(True, alpha=0.3)
     return _save(fig, out / "blend_weights.png")
+
+
+def plot_coverage_job(out: Path, outline, jig_center, jig_size, job, base_xy,
+                      pad_xy, base_radius: float, clearance: float,
+                      title: str) -> Path:  # fmt: skip
+    """The coverage job seen from above: the canopy's outline and its jig,
+    the planned path of the pad (grey) and where it polished (blue), the
+    base's path (red) with its footprint drawn every 2 s of the run, and its
+    least clearance."""
+    from matplotlib.patches import Circle, Rectangle
+
+    fig, ax = _subplots(figsize=(10, 6))
+    ax.fill(*np.asarray(outline).T, color="0.85", label="canopy outline")
+    corner = np.asarray(jig_center) - np.asarray(jig_size) / 2
+    ax.add_patch(Rectangle(corner, *jig_size, fill=False, hatch="//", ec="0.4",
+                           label="jig"))  # fmt: skip
+    planned = np.array([s.pad_from for s in job.segments] + [job.segments[-1].pad_to])
+    ax.plot(*planned.T, color="0.5", lw=0.8, label="the pad's planned path")
+    ax.plot(*pad_xy, ".", color="tab:blue", ms=0.5, label="the pad in contact")
+    ax.plot(*base_xy, color="tab:red", lw=1.2, label="the base's centre")
+    step = max(base_xy.shape[1] // 200, 1)
+    for x, y in base_xy[:, ::step].T:
+        ax.add_patch(Circle((x, y), base_radius, fill=False, ec="tab:red",
+                            lw=0.3, alpha=0.4))  # fmt: skip
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_xlabel("world x [m]")
+    ax.set_ylabel("world y [m]")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.set_title(f"{title}: the job from above (the base's least clearance "
+                 f"{1e3 * clearance:.0f} mm)", fontsize=10)  # fmt: skip
+    return _save(fig, out / "coverage_job.png")

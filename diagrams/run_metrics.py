@@ -35,8 +35,11 @@ def canopy_figures(t, canopy, p_WT, in_contact, f_true_T, F_desired_T, scenario,
     m = scenario.metrics
     out = {}
     if in_contact.any():
-        first = t[np.argmax(in_contact)]
-        settled = t >= first + m.settle_time
+        # after each landing's settle window (the first, and each re-landing
+        # after a planned lift-off: the reference not pushing in between)
+        pressing = mx.planned_pressing(F_desired_T[2])
+        pressing[: int(np.argmax(in_contact))] = True
+        settled = mx.landing_settled_mask(t, pressing, in_contact, m.settle_time)
         error = np.abs(f_true_T[2] - F_desired_T[2])
         window = settled & in_contact
         out["normal_force_in_band_fraction"] = (
@@ -256,9 +259,12 @@ def _contact_figures(run: RunData, R_WT, f_true_T, f_meas_T, metrics) -> dict:
         series["normal_angle_deg"] = mx.tool_normal_angles_deg(R_WT, normals)
         series["in_contact"] = in_contact
         if station.canopy is not None and in_contact.any():
-            # after first contact has settled (the pad turns to the surface)
-            first = t[np.argmax(in_contact)]
-            settled = in_contact & (t >= first + m.settle_time)
+            # after each landing has settled (the pad turns to the surface)
+            pressing = mx.planned_pressing(F_desired[2])
+            pressing[: int(np.argmax(in_contact))] = True
+            settled = in_contact & mx.landing_settled_mask(
+                t, pressing, in_contact, m.settle_time
+            )
             out["tool_normal_angle_settled_max_deg"] = mx.tool_normal_angle_max_deg(
                 R_WT, normals, settled
             )

@@ -68,6 +68,11 @@ class StackBuilder:
         reference_source: the system whose ``X_WT_desired``,
             ``V_WT_desired``, ``A_WT_desired`` the controller tracks.
         force_reference: the system with ``F_desired``.
+        force_steps: the force schedule [(t, wrench)] a stage's plan puts in
+            place of the scenario's ``force:`` (the coverage job's lift-offs
+            and re-landings); None: the scenario's.
+        tare_windows: (start, duration) windows a stage's plan adds to the
+            scenario's ``tare:`` (the coverage job's re-tares in free air).
         controller: the OperationalSpaceController, once added.
         controller_options: extra keyword arguments of the controller
             (``num_virtual_joints``).
@@ -97,6 +102,8 @@ class StackBuilder:
     reference: Any = None
     reference_source: Any = None
     force_reference: Any = None
+    force_steps: list | None = None
+    tare_windows: list = field(default_factory=list)
     controller: Any = None
     controller_options: dict = field(default_factory=dict)
     controller_inputs: list = field(default_factory=list)

@@ -1,33 +1,34 @@
 # The main job (thesis §8.5.3, Figs. 8.7-8.8): the PUMA on the XR4000 polishes
-# an aircraft canopy it has never seen, keeping 10 N on it while the base
-# carries it along. The canopy is the upper half of a 2.4 m x 0.9 m x 0.35 m
-# ellipsoid (doubly curved, longer than the arm reaches), rigid; the pad is
-# compliant. The controller knows nothing of its shape: motion control on the
-# tool's x, y and rotation about z, 10 N along the tool's z, zero moment about
-# x and y, so that the pad turns to the surface by itself.
+# the whole of an aircraft canopy it has never seen, keeping 10 N on it. The
+# canopy is the upper half of a 2.4 m x 0.9 m x 0.35 m ellipsoid, rigid; the
+# pad is compliant. The controller knows nothing of its shape: motion control
+# on the tool's x, y and rotation about z, 10 N along the tool's z, zero moment
+# about x and y, so that the pad turns to the surface by itself.
+#
+# The job (coverage:, analysis/coverage_job.py) knows the canopy's outline
+# seen from above (a jig drawing) and nothing else: rows along the canopy over
+# both sides, spaced so that the pad's swaths overlap on slopes up to 60°; the
+# base drives a line outside the outline on each side (its x following the
+# pad's) and, between the sides, round the canopy's nearer end, turning 180°
+# about the pad, which stays on the surface meanwhile: the path never jumps,
+# so the pad never lifts off. The base is steered through the null-space
+# posture (its three joints weighted, the arm's free: the task and the base
+# fix the arm).
 #
 # The tool starts over the canopy's near side (21° slope across, 15° along),
-# 25 mm above it (so that the tilted pad's rim clears the surface: started
-# 3 mm above, the rim dips in and the start is an 86 N impact), tilted 21°
-# across, 24° off the normal; the sensor is tared, the pad lands (about
-# 2.1 s) and the moment control turns it to the surface in the 3 s after.
-# From 3 s it sweeps for 40 s: 4 cm/s along the canopy (world x,
-# 1.6 m of its 2.4 m) with a ±12 cm, 0.1 Hz sinusoid across it (world y), where
-# the slope runs from 8° to 35°. The wrist starts bent 45° and stays bent
-# (q5 from about 20° to 60°): started less bent (25°) the sweep takes the
-# wrist straight after 6 s and, started nearly straight (3°, to cross the
-# arm's straight-wrist configuration as in Fig. 8.8), at once; both times
-# joints 4 and 6 spin up and the run loses contact and saturates
-# (docs/canopy.md). canopy_wrist_crossing is this job started at 25 deg with
-# the singularity handler, which crosses the straight wrist (Fig. 8.8).
-#
-# The base is velocity controlled (200 Hz, 4 ms link); a null-space posture
-# holds the arm near its start configuration (eq. 8.5's joint 4 among them),
-# so the base follows the tool along the canopy.
-description: "PUMA on the XR4000 polishing an unknown canopy at 10 N (the main job, Fig. 8.7)"
+# 25 mm above it, 24° off the normal; the sensor is tared, the pad lands
+# (about 2.1 s) and the moment control turns it to the surface in the 3 s
+# after; from 3 s the pad goes to the first row (the near rim) while the base
+# drives to its line.
+description: "PUMA on the XR4000 polishing a whole unknown canopy at 10 N (the main job, Fig. 8.7)"
 robot: puma560_xr4000
-duration: 45.0
-initial: {q: [0, 0, 90, 0, -25, 139, 0, 45, 0]}
+duration: 520.0
+# The tool spun 180° about its own axis (joint 6 at -180°, mid-range of its
+# -446°..86°): on the steep rows the wrist is nearly straight and joints 4
+# and 6 turn against each other by up to 130° along a row; from 0° joint 6
+# ran into its 86° limit (the force then spiked to 31 N, the torques
+# saturated). The pad is round: its own turn does not matter.
+initial: {q: [0, 0, 90, 0, -25, 139, 0, 45, -180]}
 # 500 Hz (the thesis's servo rate is 500-1000 Hz): the plant, the controller
 # and the sensor at 2 ms, for real time (docs/canopy.md). What makes the
 # force and moment loops hold at 2 ms: the sensor compensates the tool's own
@@ -58,23 +59,19 @@ controller:
   # in the first 20 s of the main job where the tool-axis error reads 0.9 mm;
   # with: 0.2 mm; docs/canopy.md).
   surface_following: true
+  # the base steered along the job's path (the coverage section) and the
+  # arm held, lightly, near its start: with the arm free its wrist went
+  # straight and its elbow folded in on the near rim's rows (joint speeds of
+  # 30-40 rad/s); held as firmly as the base (weight 1), it fought the base
+  # round the turn (the shoulder's torque swinging 47-121 N m, the force
+  # 7.8-13.4 N)
   posture_kp: 10.0
   posture_kd: 5.0
-  # the arm's six joints and the base's heading (base_theta): with the
-  # heading free, the redundancy drifts while the tool polishes in place (a
-  # 10-minute run: the heading turned 1.5 rad in 250 s, the wrist went
-  # straight and the run lost the canopy; docs/reliability.md)
-  posture_weights: [0, 0, 1, 1, 1, 1, 1, 1, 1]
+  posture_weights: [1, 1, 1, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2]
 controller_model:
   diagonal_inertia_joints: [base_x, base_y, base_theta]
-# The sweep starts at 3 s, its speed blended in over 1 s (started at full
-# speed, a 7.8 cm/s step, it kicked the shoulder by 50 N m in a tick).
-# 1.6 m along the canopy: where the sweep ends (x = 0.7 m from the centre)
-# the canopy is still 0.73 m wide, room for the ±12 cm sinusoid and the pad.
-# (The sweep went 2 m until 2026-12-16, onto the narrow end where the
-# sinusoid crosses the rim: the pad, straying from the plan, stayed on the
-# canopy; following the plan on the surface, it ran off the edge.)
-trajectory: !SineSweep {start_time: 3.0, velocity: [0.04, 0.0, 0.0], amplitude: [0.0, 0.12, 0.0], frequency: 0.1, drift_time: 40.0, ramp_time: 1.0}
+# The motion is the coverage job's (below).
+trajectory: !Hold {}
 # Held still while the sensor is tared (0-0.6 s), then a soft landing: 1 N
 # while the pad approaches (at up to 1.5 cm/s: the force law's kp F_d /
 # kv; at 2 N, 3 cm/s, the impact kicked the shoulder by 16 N m in a tick),
@@ -107,3 +104,12 @@ tare: {windows: [{start: 0.1, duration: 0.5}]}
 base: {}
 # The pad turns to the surface in the first 3 s (it starts 24° off the normal).
 metrics: {force_band: 1.0, settle_time: 3.0}
+# The whole-canopy job: rows spaced for 60° slopes with 10 % overlap there
+# (the pad's swath seen from above is 2 r cos 60° wide), over the outline
+# shrunk by 6 cm, the pad at 10 cm/s; the base 6 cm clear of the outline, at
+# least 0.95 m (in y) from the pad's row (the start's reach is 0.87 m), at
+# 10 cm/s round the end. Every 100 s, at a row's end, the pad lifts off and
+# the sensor is tared in free air again: the assumed drift (0.003 N/s on
+# fz, above) put the true force 1.4 N off by the job's end without
+# (2026-12-17: 63.5 % of the contact time in 10 ± 1 N).
+coverage: {start_time: 3.0, overlap: 0.1, steepest_slope_deg: 60.0, margin: 0.06, speed: 0.1, preferred_reach: 0.95, turn_speed: 0.1, retare_interval: 100.0}

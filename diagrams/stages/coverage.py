@@ -44,13 +44,29 @@ class Coverage:
     base_clearance: float = 0.06  # [m] its lines outside the outline
     turn_speed: float = 0.15  # [m/s] the base round the canopy's end
     reach: float = 1.0  # [m] the farthest row from a base line
+    # [m] the base at least this far (in y) from the pad's row: back from
+    # its line for the rows near it
+    preferred_reach: float = 0.9
+    # a lift-off and re-tare at the first row end after each interval [s]
+    # (0: none; needs tare:), and its settings (analysis/coverage_job.py)
+    retare_interval: float = 0.0
+    lift_force: float = 2.0  # [N]
+    lift_time: float = 1.5  # [s]
+    tare_time: float = 0.5  # [s]
+    land_force: float = 1.0  # [N]
+    land_time: float = 4.0  # [s]
+    settle_time: float = 2.0  # [s]
 
     def validate(self, prefix: str) -> None:
         _nonnegative(f"{prefix}.start_time", self.start_time)
         for name in ("pad_radius", "speed", "ramp_time", "base_radius",
-                     "turn_speed", "reach"):  # fmt: skip
+                     "turn_speed", "reach", "preferred_reach", "lift_force",
+                     "lift_time", "tare_time", "land_force",
+                     "land_time"):  # fmt: skip
             _positive(f"{prefix}.{name}", getattr(self, name))
         _nonnegative(f"{prefix}.margin", self.margin)
+        _nonnegative(f"{prefix}.retare_interval", self.retare_interval)
+        _nonnegative(f"{prefix}.settle_time", self.settle_time)
         _nonnegative(f"{prefix}.base_clearance", self.base_clearance)
         if not 0.0 <= self.overlap < 1.0:
             raise ConfigError(f"{prefix}.overlap must be in [0, 1), got {self.overlap}")
@@ -60,8 +76,11 @@ class Coverage:
                 f"{self.steepest_slope_deg}"
             )
 
-    def settings(self) -> JobSettings:
-        return JobSettings(**{f.name: getattr(self, f.name) for f in fields(self)})
+    def settings(self, force_ramp_time: float, period: float) -> JobSettings:
+        """The planner's settings (the scenario's force ramp and control
+        period with them)."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        return JobSettings(**values, force_ramp_time=force_ramp_time, period=period)
 
 
 class _BasePosture:
@@ -87,8 +106,9 @@ def plan_for(scenario, X_WT0, q0, plant):
     canopy = place_canopy(scenario, X_WT0.translation())
     indices = [plant.GetJointByName(n).position_start() for n in BASE_JOINTS]
     try:
-        return plan_job(canopy, X_WT0, np.asarray(q0)[indices],
-                        scenario.coverage.settings())  # fmt: skip
+        settings = scenario.coverage.settings(scenario.force.ramp_time,
+                                              scenario.task.period)  # fmt: skip
+        return plan_job(canopy, X_WT0, np.asarray(q0)[indices], settings)
     except ValueError as error:
         raise ConfigError(str(error)) from None
 
@@ -99,7 +119,7 @@ class CoverageStage(Stage):
     sections = (Section("coverage", Coverage | None),)
 
     def validate(self, scenario, model) -> None:
-        from opspace.diagrams.stages.references import Hold
+        from opspace.diagrams.stages.references import Hold, Steps
 
         if scenario.environment.canopy is None:
             raise ConfigError("coverage needs environment.canopy (its outline)")
@@ -117,6 +137,16 @@ class CoverageStage(Stage):
                     f"coverage needs a mobile base: robot '{scenario.robot}' has "
                     f"no joint '{name}'"
                 )
+        if scenario.coverage.retare_interval > 0 and scenario.tare is None:
+            raise ConfigError(
+                "coverage.retare_interval lifts the pad off to tare the sensor: "
+                "it needs tare: (the first window before the landing)"
+            )
+        if not isinstance(scenario.force, Steps):
+            raise ConfigError(
+                "coverage needs force: !Steps (the landing; the job adds its "
+                "lift-offs after it)"
+            )
         weights = scenario.controller.posture_weights
         indices = [model.GetJointByName(n).velocity_start() for n in BASE_JOINTS]
         if (not weights or scenario.controller.posture_kp <= 0
@@ -128,9 +158,15 @@ class CoverageStage(Stage):
             )
 
     def plan(self, stack) -> None:
-        job = plan_for(stack.scenario, stack.X_WT0, stack.q0, stack.plant)
+        scenario = stack.scenario
+        job = plan_for(scenario, stack.X_WT0, stack.q0, stack.plant)
         stack.reference = job
         stack.systems["coverage_job"] = job
+        if job.retares:
+            stack.force_steps = job.force_steps(
+                scenario.force.schedule(scenario.duration)
+            )
+            stack.tare_windows.extend(job.tare_windows())
 
     def after_controller(self, stack) -> None:
         plant = stack.plant
@@ -160,7 +196,9 @@ class CoverageStage(Stage):
             xy, scenario.coverage.base_radius, canopy, center, size
         )
         run.series["base_xy"] = xy
+        run.series["base_clearance_min"] = min(float(jig.min()), float(outline.min()))
         job = plan_for(scenario, run.station.X_WT0, run.station.q0, plant)
+        run.series["coverage_job"] = job
         return {
             "base_jig_clearance_min_m": float(jig.min()),
             "base_canopy_clearance_min_m": float(outline.min()),
@@ -169,6 +207,24 @@ class CoverageStage(Stage):
             "coverage_job_done_fraction": job.progress(float(run.t[-1])),
             "coverage_rows": len(job.rows_near) + len(job.rows_far),
         }
+
+    def plots(self, out_dir, run, title) -> None:
+        from opspace.analysis.coverage_path import footprint_outline
+        from opspace.diagrams.plots import plot_coverage_job
+        from opspace.diagrams.station import jig_box
+
+        if "base_xy" not in run.series:
+            return
+        canopy = run.station.canopy
+        center, size, _ = jig_box(canopy)
+        p_WT = run.series["p_WT"]
+        in_contact = np.asarray(run.series["in_contact"], bool)
+        plot_coverage_job(
+            out_dir, footprint_outline(canopy), center, size,
+            run.series["coverage_job"], run.series["base_xy"],
+            p_WT[:2, in_contact], run.scenario.coverage.base_radius,
+            run.series["base_clearance_min"], title,
+        )  # fmt: skip
 
 
 STAGE = CoverageStage()

@@ -494,7 +494,7 @@ class ReferencesStage(Stage):
         stack.force_reference = stack.add(
             "force_reference",
             ForceReference(
-                scenario.force.schedule(scenario.duration),
+                stack.force_steps or scenario.force.schedule(scenario.duration),
                 scenario.force.ramp_time,
                 schedule=steered,
             ),

@@ -129,6 +129,7 @@ class SensorTareStage(Stage):
 
     def before_controller(self, stack) -> None:
         windows = [(w.start, w.duration) for w in stack.scenario.tare.windows]
+        windows = sorted(windows + list(stack.tare_windows))  # a stage's re-tares
         tare = stack.add("sensor_tare", SensorTare(windows, stack.task.period))
         stack.controller_inputs.append(
             (tare.GetOutputPort("wrench_tared"), "wrench_measured")

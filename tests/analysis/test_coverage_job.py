@@ -55,7 +55,7 @@ def test_references_are_continuous_and_differentiate_to_their_rates(job):
     assert np.all(p[:, 2] == X_WT0.translation()[2])  # planar: height unknown
 
 
-def test_base_keeps_its_line_on_rows_and_turns_to_the_far_line(job):
+def test_base_keeps_to_its_side_on_rows_and_turns_to_the_far_line(job):
     near, far = job.base_lines
     assert near < CANOPY.center_W[1] - 0.45 - 0.315  # outside, its side
     assert far > CANOPY.center_W[1] + 0.45 + 0.315
@@ -65,13 +65,21 @@ def test_base_keeps_its_line_on_rows_and_turns_to_the_far_line(job):
     for s in job.segments:
         if s.kind == "row":
             line = near if s.start < turn.start else far
-            assert s.base_from[1] == pytest.approx(line)
-            assert s.base_to[1] == pytest.approx(line)
+            # on its line, or back from it to keep the preferred reach
+            distance = max(0.9, abs(s.pad_to[1] - line))
+            assert abs(s.pad_to[1] - s.base_to[1]) == pytest.approx(distance)
+            assert (
+                abs(s.base_to[1] - CANOPY.center_W[1])
+                >= abs(line - CANOPY.center_W[1]) - 1e-12
+            )
+            assert s.base_from[1] == pytest.approx(s.base_to[1])
             # the base's x follows the pad's
             assert s.base_to[0] - s.base_from[0] == pytest.approx(
                 s.pad_to[0] - s.pad_from[0]
             )
-    assert turn.base_to[1] == pytest.approx(far)
+    # to the far line, or back from it by the preferred reach
+    reach = max(0.9, abs(far - turn.pad_from[1]))
+    assert turn.base_to[1] - turn.pad_from[1] == pytest.approx(reach)
     assert abs(turn.turn) == pytest.approx(np.pi)
     # the pad still through the turn; its heading turns with the base
     mid = turn.start + turn.duration / 2
@@ -112,3 +120,47 @@ def test_no_rows_and_out_of_reach_are_errors_naming_the_setting():
         plan_job(CANOPY, X_WT0, BASE0, JobSettings(margin=0.5))
     with pytest.raises(ValueError, match="coverage.reach"):
         plan_job(CANOPY, X_WT0, BASE0, JobSettings(reach=0.5))
+
+
+def test_path_done_runs_from_none_to_all_with_the_pad(job):
+    t = np.linspace(0.0, job.end_time + 1.0, 3000)
+    done = np.array([job.path_done(x) for x in t])
+    assert done[0] == 0.0 and done[-1] == pytest.approx(1.0)
+    assert np.all(np.diff(done) >= -1e-12)
+    # half the path: where the pad has gone half the planned length
+    p = np.array([job.evaluate(x).X_WT.translation()[:2] for x in t])
+    walked = np.concatenate(
+        [[0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))]
+    )
+    k = int(np.argmin(np.abs(done - 0.5)))
+    assert walked[k] / job.path_length == pytest.approx(0.5, abs=0.01)
+
+
+def test_retares_lift_off_tare_in_free_air_and_land_with_the_pad_still():
+    from opspace.systems.force_reference import ForceReference
+
+    settings = JobSettings(margin=0.25, steepest_slope_deg=0.0, overlap=0.0,
+                           speed=0.1, retare_interval=30.0)  # fmt: skip
+    job = plan_job(CANOPY, X_WT0, BASE0, settings)
+    assert len(job.retares) >= 2
+    landing = [
+        (0.0, [0.0] * 6),
+        (0.6, [0, 0, 1.0, 0, 0, 0]),
+        (2.5, [0, 0, 10.0, 0, 0, 0]),
+    ]
+    steps = job.force_steps(landing)
+    assert [t for t, _ in steps] == sorted(t for t, _ in steps)
+    force = ForceReference(steps, settings.force_ramp_time)
+    for (start, duration), t_r in zip(job.tare_windows(), job.retares, strict=True):
+        segment, _ = job.segment_at(t_r + 1e-6)
+        assert segment.kind == "retare"
+        # the pad and the base still through it
+        a, b = job.evaluate(t_r), job.evaluate(segment.end - 1e-6)
+        assert np.allclose(a.X_WT.translation(), b.X_WT.translation())
+        assert np.allclose(job.base_target(t_r)[0], job.base_target(segment.end)[0])
+        # lifting before the window, zero in it, pressing again at its end
+        assert force.value_at(t_r + settings.force_ramp_time)[2] == -2.0
+        ticks = np.arange(start, start + duration, settings.period)
+        assert all(np.all(force.value_at(t) == 0) for t in ticks)
+        assert start + duration < segment.end
+        assert force.value_at(segment.end)[2] == 10.0

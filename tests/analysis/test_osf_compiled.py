@@ -270,3 +270,22 @@ def test_the_jacobi_eigensolver_against_numpy(m):
     np.testing.assert_allclose(small_linalg.cholesky_solve(A, B),
                                np.linalg.solve(A, B), rtol=1e-12,
                                atol=1e-14)  # fmt: skip
+
+
+@pytest.mark.parametrize("F_z, cleared", [(-2.0, True), (0.0, True), (10.0, False)])
+def test_the_force_integral_is_cleared_where_nothing_is_asked_into_the_surface(
+    F_z, cleared
+):
+    """A planned lift-off (F_d along the force axes ≤ 0): the integral held
+    in contact is cleared in both kernels, so that it neither pushes nor
+    turns the tool in free air; pushing (F_d > 0) it integrates on."""
+    args = list(_command_args(9, hold=False, drop=False, posture=True))
+    args[10] = np.array([0, 0, F_z, 0, 0, 0])  # F_d_T
+    I_f = args[18]
+    for kernel in (osf_compiled.task_commands, osf_law.task_commands):
+        I_new = kernel(*args)[7]
+        if cleared:
+            assert np.all(I_new == 0.0)
+        else:
+            assert np.any(I_new != 0.0) and not np.allclose(I_new, 0.0)
+            assert np.any(I_new != I_f)

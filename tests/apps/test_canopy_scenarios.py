@@ -15,7 +15,9 @@ SECOND_SHAPE = (
 @pytest.mark.parametrize(
     "name, overrides",
     [
+        # the whole-canopy job's first seconds (landing, the base to its line)
         ("canopy_polishing", ""),
+        ("canopy_strip", ""),
         ("canopy_polishing_fixed_base", ""),
         # a second canopy shape, the controller unchanged
         ("canopy_polishing", SECOND_SHAPE),
