@@ -83,11 +83,11 @@ class JobSettings:
     # the pad's x–y still meanwhile. force_ramp_time: the scenario's force
     # ramp (each step blended over it); period: the control period.
     retare_interval: float = 0.0
-    lift_force: float = 2.0  # [N]
-    lift_time: float = 1.5  # [s]
+    lift_force: float = 4.0  # [N]
+    lift_time: float = 0.3  # [s]
     tare_time: float = 0.5  # [s]
     land_force: float = 1.0  # [N]
-    land_time: float = 4.0  # [s]
+    land_time: float = 5.5  # [s]
     settle_time: float = 2.0  # [s]
     force_ramp_time: float = 1.0  # [s]
     period: float = 0.002  # [s]

@@ -112,7 +112,8 @@ def task_commands(q, v, J, p_WT, R_WT, p_d, R_d, V_d, A_d, F_S, F_d_T,
         if force_axes[i] > 0 and F_d_T[i] > 0:
             pushing = True
     if not pushing:  # a planned lift-off or free air: the integral cleared
-        I_new[:] = 0.0
+        I_new[:] = 0.0  # and the moment loop on damping alone
+        e_f[3:] = 0.0
     V_T = tmv(R6, V_WT)
     f_force = force_kp * e_f + force_ki * I_new
     f_force -= force_kv * V_T

@@ -253,8 +253,12 @@ def task_commands(q, v, J, p_WT, R_WT, p_d, R_d, V_d, A_d, F_S, F_d_T,
         # nothing asked into the surface (a planned lift-off, free air): the
         # integral cleared, so that what it held in contact (the moments
         # against friction, the force's offset) does not turn and push the
-        # tool in free air
+        # tool in free air; the moment loop on damping alone (the moment it
+        # reads there is the sensor's drift since its last zero: kp 200 on
+        # 0.012 N m turned the tool 17° in 7 s of free air)
         I_new[:] = 0.0
+        e_f_T = e_f_T.copy()
+        e_f_T[3:] = 0.0
     f_force_T = force_command(e_f_T, I_new, R6.T @ V_WT, force_kp, force_ki,
                               force_kv)  # fmt: skip
     gains = ContactHoldGains(

@@ -27,13 +27,19 @@ pad hit the canopy at 0.2 s. Each later window [start, start + duration)
 (a job that lifts off tares again in free air) replaces the offset at its
 end, blended in linearly over ``blend_time`` (a step of the offset is a
 step of the reading the force and moment loops act on: 0.5 N and 0.02 N m
-at once kicked the shoulder by 16.5 N m). The windows are checked where they
+at once kicked the shoulder by 16.5 N m). A later window whose mean force
+differs from the current zero by more than ``max_change`` (N, the force's
+norm) is not taken: the pad did not leave the surface (the whole-canopy
+job's lift-off with the wrist at its limit stayed on at 1.4 N, and that
+zero made the controller press 1.4 N too hard for the next 100 s); the old
+zero stays (the ``offset`` output shows it). The windows are checked where they
 are configured (``tare:`` in the scenario: the force reference must be zero
 in them, ``diagrams/stages/sensor_tare.py``).
 """
 
 from __future__ import annotations
 
+import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 
@@ -45,13 +51,17 @@ class SensorTare(LeafSystem):
             overlapping.
         period: the control period [s]: one sample per tick.
         blend_time: how long a new offset takes to replace the old [s].
+        max_change: a later window is not taken where its mean force is
+            farther than this from the current zero [N] (inf: always).
     """
 
-    def __init__(self, windows, period: float, blend_time: float = 0.2):
+    def __init__(self, windows, period: float, blend_time: float = 0.2,
+                 max_change: float = float("inf")):  # fmt: skip
         super().__init__()
         self._windows = [(float(a), float(a) + float(d)) for a, d in windows]
         self._period = float(period)
         self._blend_ticks = max(1, int(round(blend_time / self._period)))
+        self._max_change = float(max_change)
         self._raw_port = self.DeclareVectorInputPort("wrench_raw", 6)
         # [offset (6); running sum (6); samples in the window so far (1);
         #  the window's mean, the offset being blended to (6); ticks left (1);
@@ -93,9 +103,11 @@ class SensorTare(LeafSystem):
             x[6:12] += self._raw_port.Eval(context)
             x[12] += 1.0
         elif x[12] > 0:  # the first tick after a window: its mean
-            if x[20] > 0:  # a new zero: blended in
-                x[13:19] = x[6:12] / x[12]
-                x[19] = self._blend_ticks
+            if x[20] > 0:  # a new zero: blended in, unless still in contact
+                mean = x[6:12] / x[12]
+                if np.linalg.norm(mean[:3] - x[:3]) <= self._max_change:
+                    x[13:19] = mean
+                    x[19] = self._blend_ticks
             else:  # the first: the output is already the reading less it
                 x[:6] = x[6:12] / x[12]
                 x[20] = 1.0

@@ -50,11 +50,11 @@ class Coverage:
     # a lift-off and re-tare at the first row end after each interval [s]
     # (0: none; needs tare:), and its settings (analysis/coverage_job.py)
     retare_interval: float = 0.0
-    lift_force: float = 2.0  # [N]
-    lift_time: float = 1.5  # [s]
+    lift_force: float = 4.0  # [N]
+    lift_time: float = 0.3  # [s]
     tare_time: float = 0.5  # [s]
     land_force: float = 1.0  # [N]
-    land_time: float = 4.0  # [s]
+    land_time: float = 5.5  # [s]
     settle_time: float = 2.0  # [s]
 
     def validate(self, prefix: str) -> None:
@@ -198,7 +198,6 @@ class CoverageStage(Stage):
         run.series["base_xy"] = xy
         run.series["base_clearance_min"] = min(float(jig.min()), float(outline.min()))
         job = plan_for(scenario, run.station.X_WT0, run.station.q0, plant)
-        run.series["coverage_job"] = job
         return {
             "base_jig_clearance_min_m": float(jig.min()),
             "base_canopy_clearance_min_m": float(outline.min()),
@@ -219,9 +218,11 @@ class CoverageStage(Stage):
         center, size, _ = jig_box(canopy)
         p_WT = run.series["p_WT"]
         in_contact = np.asarray(run.series["in_contact"], bool)
+        job = plan_for(run.scenario, run.station.X_WT0, run.station.q0,
+                       run.station.plant)  # fmt: skip
         plot_coverage_job(
             out_dir, footprint_outline(canopy), center, size,
-            run.series["coverage_job"], run.series["base_xy"],
+            job, run.series["base_xy"],
             p_WT[:2, in_contact], run.scenario.coverage.base_radius,
             run.series["base_clearance_min"], title,
         )  # fmt: skip

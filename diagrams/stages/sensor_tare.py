@@ -130,7 +130,10 @@ class SensorTareStage(Stage):
     def before_controller(self, stack) -> None:
         windows = [(w.start, w.duration) for w in stack.scenario.tare.windows]
         windows = sorted(windows + list(stack.tare_windows))  # a stage's re-tares
-        tare = stack.add("sensor_tare", SensorTare(windows, stack.task.period))
+        # a later window still under load (the pad did not leave the
+        # surface: more than 1 N off the current zero) is not taken
+        tare = stack.add("sensor_tare", SensorTare(windows, stack.task.period,
+                                                   max_change=1.0))  # fmt: skip
         stack.controller_inputs.append(
             (tare.GetOutputPort("wrench_tared"), "wrench_measured")
         )

@@ -159,7 +159,7 @@ def test_retares_lift_off_tare_in_free_air_and_land_with_the_pad_still():
         assert np.allclose(a.X_WT.translation(), b.X_WT.translation())
         assert np.allclose(job.base_target(t_r)[0], job.base_target(segment.end)[0])
         # lifting before the window, zero in it, pressing again at its end
-        assert force.value_at(t_r + settings.force_ramp_time)[2] == -2.0
+        assert force.value_at(t_r + settings.force_ramp_time)[2] == -settings.lift_force
         ticks = np.arange(start, start + duration, settings.period)
         assert all(np.all(force.value_at(t) == 0) for t in ticks)
         assert start + duration < segment.end

@@ -277,15 +277,18 @@ def test_the_force_integral_is_cleared_where_nothing_is_asked_into_the_surface(
     F_z, cleared
 ):
     """A planned lift-off (F_d along the force axes ≤ 0): the integral held
-    in contact is cleared in both kernels, so that it neither pushes nor
-    turns the tool in free air; pushing (F_d > 0) it integrates on."""
+    in contact is cleared in both kernels and the moment error zeroed, so
+    that neither turns the tool in free air; pushing (F_d > 0) it integrates
+    on and the moment error acts."""
     args = list(_command_args(9, hold=False, drop=False, posture=True))
     args[10] = np.array([0, 0, F_z, 0, 0, 0])  # F_d_T
     I_f = args[18]
     for kernel in (osf_compiled.task_commands, osf_law.task_commands):
-        I_new = kernel(*args)[7]
+        out = kernel(*args)
+        I_new, e_f = out[7], out[6]
         if cleared:
-            assert np.all(I_new == 0.0)
+            # and the moment loop on damping alone: no moment error
+            assert np.all(I_new == 0.0) and np.all(e_f[3:] == 0.0)
         else:
             assert np.any(I_new != 0.0) and not np.allclose(I_new, 0.0)
-            assert np.any(I_new != I_f)
+            assert np.any(I_new != I_f) and np.any(e_f[3:] != 0.0)

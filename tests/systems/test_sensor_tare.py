@@ -81,6 +81,23 @@ def test_a_second_window_replaces_the_zero():
     np.testing.assert_allclose(tared[-1], 0.0, atol=1e-12)
 
 
+def test_a_later_window_still_in_contact_is_not_taken():
+    """A later window whose mean force is farther than max_change from the
+    zero (the pad did not leave the surface) keeps the old zero; one within
+    it (the drift) is taken; the first window is always taken."""
+    zero, drift, contact = 0.5, 0.3, 1.4
+    readings = np.vstack([np.full((300, 6), zero), np.full((300, 6), zero + contact),
+                          np.full((300, 6), zero + drift)])  # fmt: skip
+    windows = [(0.0, 0.2), (0.7, 0.3), (1.3, 0.3)]
+    tare = SensorTare(windows, PERIOD, blend_time=PERIOD, max_change=1.0)
+    _, offsets = _drive(tare, readings)
+    np.testing.assert_allclose(offsets[590], zero)  # the contact's not taken
+    np.testing.assert_allclose(offsets[-1], zero + drift)  # the drift's taken
+    # without the guard the contact would have been the zero
+    _, unguarded = _drive(SensorTare(windows, PERIOD, blend_time=PERIOD), readings)
+    np.testing.assert_allclose(unguarded[590], zero + contact)
+
+
 def _scenario(text):
     return apply_overrides(load_scenario("canopy_polishing_fixed_base"), text, "test")
 
