@@ -38,7 +38,6 @@ tool's reference (``evaluate(t)`` → ``TaskSample``) and the base's posture
 target (:meth:`CoverageJob.base_target` → (x, y, θ) and its rate).
 """
 
-from __future__ import annotations
 
 from dataclasses import dataclass
 
@@ -52,13 +51,16 @@ from opspace.analysis.coverage_path import (
     plan_rows,
 )
 from opspace.analysis.trajectories import TaskSample
+from opspace.analysis.validation import ConfigError
+from opspace.analysis.validation import nonnegative as _nonnegative
+from opspace.analysis.validation import positive as _positive
 
 __all__ = ["CoverageJob", "JobSettings", "Segment", "plan_job", "ramp_profile"]
 
 
-@dataclass(frozen=True)
+@dataclass
 class JobSettings:
-    """The job's settings (the scenario's ``coverage:`` section)."""
+    """The job's settings: the scenario's ``coverage:`` section."""
 
     start_time: float = 3.0  # [s] when the pad leaves the landing point
     pad_radius: float = 0.045  # [m]
@@ -80,8 +82,7 @@ class JobSettings:
     # lift_time), the reading is zeroed in free air (tare_time, the
     # reference zero), the pad lands again (land_force for land_time) and
     # presses (settle_time after the ramp) before it goes on; the base and
-    # the pad's x–y still meanwhile. force_ramp_time: the scenario's force
-    # ramp (each step blended over it); period: the control period.
+    # the pad's x–y still meanwhile.
     retare_interval: float = 0.0
     lift_force: float = 4.0  # [N]
     lift_time: float = 0.3  # [s]
@@ -89,8 +90,23 @@ class JobSettings:
     land_force: float = 1.0  # [N]
     land_time: float = 5.5  # [s]
     settle_time: float = 2.0  # [s]
-    force_ramp_time: float = 1.0  # [s]
-    period: float = 0.002  # [s]
+
+    def validate(self, prefix: str) -> None:
+        for name in ("pad_radius", "speed", "ramp_time", "base_radius",
+                     "turn_speed", "reach", "preferred_reach", "lift_force",
+                     "lift_time", "tare_time", "land_force",
+                     "land_time"):  # fmt: skip
+            _positive(f"{prefix}.{name}", getattr(self, name))
+        for name in ("start_time", "margin", "base_clearance", "retare_interval",
+                     "settle_time"):  # fmt: skip
+            _nonnegative(f"{prefix}.{name}", getattr(self, name))
+        if not 0.0 <= self.overlap < 1.0:
+            raise ConfigError(f"{prefix}.overlap must be in [0, 1), got {self.overlap}")
+        if not 0.0 <= self.steepest_slope_deg < 85.0:
+            raise ConfigError(
+                f"{prefix}.steepest_slope_deg must be in [0, 85), got "
+                f"{self.steepest_slope_deg}"
+            )
 
 
 @dataclass(frozen=True)
@@ -166,10 +182,14 @@ class CoverageJob:
     def __init__(self, segments: list[Segment], X_WT0: RigidTransform,
                  rows_near: list[Row], rows_far: list[Row],
                  base_lines: tuple[float, float], ramp: float,
-                 settings: JobSettings | None = None):  # fmt: skip
+                 settings: JobSettings | None = None, force_ramp_time: float = 1.0,
+                 period: float = 0.002):  # fmt: skip
         self.segments = segments
         self.ramp = ramp
         self.settings = settings or JobSettings()
+        # the scenario's force ramp (each step blended over it), the control
+        # period: the re-tares' timing
+        self.force_ramp_time, self.period = force_ramp_time, period
         self.X_WT0 = X_WT0
         self.rows_near, self.rows_far = rows_near, rows_far
         self.base_lines = base_lines
@@ -247,7 +267,7 @@ class CoverageJob:
         """(lift, zero, window start, land, press) times of the re-tare at
         t_r (see JobSettings)."""
         s = self.settings
-        R, T = s.force_ramp_time, s.period
+        R, T = self.force_ramp_time, self.period
         zero = t_r + R + s.lift_time
         window = zero + R + T
         land = window + s.tare_time + T
@@ -294,10 +314,12 @@ def _line(rows: list[Row], reverse: bool) -> list[Row]:
 
 
 def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
-             settings: JobSettings) -> CoverageJob:  # fmt: skip
+             settings: JobSettings, force_ramp_time: float = 1.0,
+             period: float = 0.002) -> CoverageJob:  # fmt: skip
     """The job over ``canopy``'s outline (all it reads of the canopy: its
     ``height`` only says where the footprint is) from the tool's start pose
-    X_WT0 and the base's start (x, y, θ): see the module docstring. Raises
+    X_WT0 and the base's start (x, y, θ), the scenario's force ramp and
+    control period (the re-tares' timing): see the module docstring. Raises
     ValueError naming the setting where no job fits (no rows; a row out
     of the base lines' ``reach``)."""
     s = settings
@@ -344,8 +366,8 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
             arc = abs(extra["turn"]) * float(np.linalg.norm(base_from[:2] - pad_from))
             duration = _duration(arc, s.turn_speed, ramp)
         elif kind == "retare":
-            R = s.force_ramp_time
-            duration = (3 * R + s.lift_time + s.tare_time + 2 * s.period
+            R = force_ramp_time
+            duration = (3 * R + s.lift_time + s.tare_time + 2 * period
                         + s.land_time + s.settle_time)  # fmt: skip
         else:
             duration = _duration(max(length, 1e-9), s.speed, ramp)
@@ -406,7 +428,8 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
             if due and not (side == 1 and k == len(rows_side) - 1):
                 add("retare", segments[-1].pad_to, segments[-1].base_to)
                 last_tare = segments[-1].start
-    return CoverageJob(segments, X_WT0, near, far, lines, ramp, s)
+    return CoverageJob(segments, X_WT0, near, far, lines, ramp, s,
+                       force_ramp_time, period)  # fmt: skip
 
 
 def base_clearance(base_xy, base_radius: float, canopy, jig_center,

@@ -14,73 +14,14 @@ outline (the XR4000's footprint a disc; below zero is a collision), the
 job's planned and simulated time, how much of the path the run reached.
 """
 
-from dataclasses import dataclass, fields
-
 import numpy as np
 
 from opspace.analysis.coverage_job import JobSettings, plan_job
 from opspace.analysis.validation import ConfigError
-from opspace.analysis.validation import nonnegative as _nonnegative
-from opspace.analysis.validation import positive as _positive
 from opspace.diagrams.stage import Section, Stage
 from opspace.systems.posture_reference import PostureReference
 
 BASE_JOINTS = ("base_x", "base_y", "base_theta")
-
-
-@dataclass
-class Coverage:
-    """The whole-canopy job's settings (``analysis/coverage_job.py``)."""
-
-    start_time: float = 3.0  # [s] when the pad leaves the landing point
-    pad_radius: float = 0.045  # [m]
-    # of a swath's width, on the steepest slope the rows are spaced for
-    overlap: float = 0.2
-    steepest_slope_deg: float = 60.0
-    margin: float = 0.045  # [m] the rows cover the outline shrunk by this
-    speed: float = 0.06  # [m/s] the pad's cruise speed
-    ramp_time: float = 1.0  # [s] every segment's speed blended in and out
-    base_radius: float = 0.315  # [m] the base's footprint (XR4000: 0.315)
-    base_clearance: float = 0.06  # [m] its lines outside the outline
-    turn_speed: float = 0.15  # [m/s] the base round the canopy's end
-    reach: float = 1.0  # [m] the farthest row from a base line
-    # [m] the base at least this far (in y) from the pad's row: back from
-    # its line for the rows near it
-    preferred_reach: float = 0.9
-    # a lift-off and re-tare at the first row end after each interval [s]
-    # (0: none; needs tare:), and its settings (analysis/coverage_job.py)
-    retare_interval: float = 0.0
-    lift_force: float = 4.0  # [N]
-    lift_time: float = 0.3  # [s]
-    tare_time: float = 0.5  # [s]
-    land_force: float = 1.0  # [N]
-    land_time: float = 5.5  # [s]
-    settle_time: float = 2.0  # [s]
-
-    def validate(self, prefix: str) -> None:
-        _nonnegative(f"{prefix}.start_time", self.start_time)
-        for name in ("pad_radius", "speed", "ramp_time", "base_radius",
-                     "turn_speed", "reach", "preferred_reach", "lift_force",
-                     "lift_time", "tare_time", "land_force",
-                     "land_time"):  # fmt: skip
-            _positive(f"{prefix}.{name}", getattr(self, name))
-        _nonnegative(f"{prefix}.margin", self.margin)
-        _nonnegative(f"{prefix}.retare_interval", self.retare_interval)
-        _nonnegative(f"{prefix}.settle_time", self.settle_time)
-        _nonnegative(f"{prefix}.base_clearance", self.base_clearance)
-        if not 0.0 <= self.overlap < 1.0:
-            raise ConfigError(f"{prefix}.overlap must be in [0, 1), got {self.overlap}")
-        if not 0.0 <= self.steepest_slope_deg < 85.0:
-            raise ConfigError(
-                f"{prefix}.steepest_slope_deg must be in [0, 85), got "
-                f"{self.steepest_slope_deg}"
-            )
-
-    def settings(self, force_ramp_time: float, period: float) -> JobSettings:
-        """The planner's settings (the scenario's force ramp and control
-        period with them)."""
-        values = {f.name: getattr(self, f.name) for f in fields(self)}
-        return JobSettings(**values, force_ramp_time=force_ramp_time, period=period)
 
 
 class _BasePosture:
@@ -106,9 +47,8 @@ def plan_for(scenario, X_WT0, q0, plant):
     canopy = place_canopy(scenario, X_WT0.translation())
     indices = [plant.GetJointByName(n).position_start() for n in BASE_JOINTS]
     try:
-        settings = scenario.coverage.settings(scenario.force.ramp_time,
-                                              scenario.task.period)  # fmt: skip
-        return plan_job(canopy, X_WT0, np.asarray(q0)[indices], settings)
+        return plan_job(canopy, X_WT0, np.asarray(q0)[indices], scenario.coverage,
+                        scenario.force.ramp_time, scenario.task.period)  # fmt: skip
     except ValueError as error:
         raise ConfigError(str(error)) from None
 
@@ -116,7 +56,7 @@ def plan_for(scenario, X_WT0, q0, plant):
 class CoverageStage(Stage):
     name = "coverage"
     # The whole-canopy job: rows over both sides, the base round the end.
-    sections = (Section("coverage", Coverage | None),)
+    sections = (Section("coverage", JobSettings | None),)
 
     def validate(self, scenario, model) -> None:
         from opspace.diagrams.stages.references import Hold, Steps

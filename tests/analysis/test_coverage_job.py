@@ -150,7 +150,7 @@ def test_retares_lift_off_tare_in_free_air_and_land_with_the_pad_still():
     ]
     steps = job.force_steps(landing)
     assert [t for t, _ in steps] == sorted(t for t, _ in steps)
-    force = ForceReference(steps, settings.force_ramp_time)
+    force = ForceReference(steps, job.force_ramp_time)
     for (start, duration), t_r in zip(job.tare_windows(), job.retares, strict=True):
         segment, _ = job.segment_at(t_r + 1e-6)
         assert segment.kind == "retare"
@@ -159,8 +159,8 @@ def test_retares_lift_off_tare_in_free_air_and_land_with_the_pad_still():
         assert np.allclose(a.X_WT.translation(), b.X_WT.translation())
         assert np.allclose(job.base_target(t_r)[0], job.base_target(segment.end)[0])
         # lifting before the window, zero in it, pressing again at its end
-        assert force.value_at(t_r + settings.force_ramp_time)[2] == -settings.lift_force
-        ticks = np.arange(start, start + duration, settings.period)
+        assert force.value_at(t_r + job.force_ramp_time)[2] == -settings.lift_force
+        ticks = np.arange(start, start + duration, job.period)
         assert all(np.all(force.value_at(t) == 0) for t in ticks)
         assert start + duration < segment.end
         assert force.value_at(segment.end)[2] == 10.0
