@@ -26,12 +26,14 @@ blended in and out over ``ramp_time`` by a quintic smoothstep):
    its configuration);
 4. the far side's rows, ridge first, rim last.
 
-No lift-off: the path never jumps (a row's end is joined to the next
-row's start on the surface). The rows are spaced for the steepest slope
-to be covered without gaps (``steepest_slope_deg``): on a slope α the
-pad's swath seen from above is 2 r cos α wide, so the planner takes the
-pad's radius as r cos α (the height being unknown, a planner that wants
-no gaps there has to assume the slope).
+The path never jumps (a row's end is joined to the next row's start on
+the surface, the sides by the turn), so the pad need not lift off to go
+on; it lifts off only to re-tare the sensor (``retare_interval``). The
+rows are spaced for the steepest slope to be covered without gaps
+(``steepest_slope_deg``): on a slope α the pad's swath seen from above is
+2 r cos α wide, so the planner takes the pad's radius as r cos α (the
+height being unknown, a planner that wants no gaps there has to assume
+the slope).
 
 Kinematics here are plain functions of time: :class:`CoverageJob` gives the
 tool's reference (``evaluate(t)`` → ``TaskSample``) and the base's posture
@@ -102,6 +104,11 @@ class JobSettings:
             _nonnegative(f"{prefix}.{name}", getattr(self, name))
         if not 0.0 <= self.overlap < 1.0:
             raise ConfigError(f"{prefix}.overlap must be in [0, 1), got {self.overlap}")
+        if self.preferred_reach > self.reach:
+            raise ConfigError(
+                f"{prefix}.preferred_reach ({self.preferred_reach:g} m) must be ≤ "
+                f"{prefix}.reach ({self.reach:g} m)"
+            )
         if not 0.0 <= self.steepest_slope_deg < 85.0:
             raise ConfigError(
                 f"{prefix}.steepest_slope_deg must be in [0, 85), got "
@@ -394,12 +401,15 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
                                    max(first.x_start, first.x_end)))  # fmt: skip
             pad = np.array([x_turn, first.y])
             add("step", pad, segments[-1].base_to)
-            centre_x = float(canopy.center_W[0])
-            direction = 1.0 if x_turn >= centre_x else -1.0
             # end of the turn: the base mirrored about the pad onto the far line
             base_from = segments[-1].base_to
             r0 = base_from[:2] - pad
             e0 = r0 / np.linalg.norm(r0)
+            # round the nearer end: from the low-y side counter-clockwise at
+            # the +x end, from the high-y side clockwise (and the reverse at
+            # the −x end)
+            centre_x = float(canopy.center_W[0])
+            direction = (1.0 if x_turn >= centre_x else -1.0) * -np.sign(e0[1])
             # onto its line, or back from it by the preferred reach
             base_y = pad[1] + np.sign(line - pad[1]) * max(s.preferred_reach,
                                                            abs(line - pad[1]))
@@ -420,9 +430,10 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
             if not (side == 1 and k == 0):  # the far side's first: at its start
                 kind = "move" if not segments else "step"
                 add(kind, start, np.array([a + dx, base_y, theta]))
-            else:
-                start = segments[-1].pad_to
-                a = start[0]
+            elif abs(segments[-1].pad_to[0] - a) > 1e-9:
+                # the turn left the pad inside the row: along it to its end
+                # first (that stretch twice), then the whole row
+                add("row", start, np.array([a + dx, base_y, theta]))
             add("row", np.array([b, row.y]), np.array([b + dx, base_y, theta]))
             due = s.retare_interval > 0 and t - last_tare >= s.retare_interval
             if due and not (side == 1 and k == len(rows_side) - 1):

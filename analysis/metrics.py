@@ -139,6 +139,15 @@ def landing_settled_mask(t, pressing, in_contact, settle_time) -> np.ndarray:
     return mask
 
 
+def missed_landings(pressing, in_contact) -> int:
+    """The runs of ``pressing`` samples with no sample in contact (a pad
+    that did not land again after a planned lift-off)."""
+    pressing, in_contact = np.asarray(pressing, bool), np.asarray(in_contact, bool)
+    edges = np.flatnonzero(np.diff(np.r_[0, pressing.astype(int), 0]))
+    return sum(not in_contact[a:b].any()
+               for a, b in zip(edges[::2], edges[1::2], strict=True))  # fmt: skip
+
+
 def force_figures(
     t,
     f_contact_T,
@@ -184,11 +193,13 @@ def force_figures(
     # lost: off the surface where it was meant to press and had settled
     # (not in a planned lift-off: the reference not pushing along any axis)
     pressing = np.zeros(t.shape, dtype=bool)
-    for axis in axes:
+    for axis in axes[axes < 3]:  # the forces (as the law's free-air test)
         pressing |= planned_pressing(F_desired_T[axis])
     pressing[: int(np.argmax(in_contact))] = True  # before the first contact
     lost = bool(np.any(~in_contact[landing_settled_mask(t, pressing, in_contact,
                                                         settle_time)]))  # fmt: skip
+    # and a landing after a lift-off that never touched down
+    lost = lost or missed_landings(pressing, in_contact) > 0
     out.update(
         first_contact_s=first,
         contact_lost=lost,

@@ -1,4 +1,5 @@
-# The main job (canopy_polishing) on the third canopy shape: an asymmetric
+# The strip job (canopy_strip; until 2026-12-17 the main job) on the third
+# canopy shape (the whole job on it: canopy_bubble_coverage): an asymmetric
 # bubble canopy given as a closed triangle mesh (models/canopy_bubble.obj,
 # 2.2 m x 0.84 m x 0.38 m, its apex forward of the middle, a long slope to
 # the rear and a steep windscreen; made by models/make_canopy_mesh.py),

@@ -11,7 +11,8 @@
 # base drives a line outside the outline on each side (its x following the
 # pad's) and, between the sides, round the canopy's nearer end, turning 180°
 # about the pad, which stays on the surface meanwhile: the path never jumps,
-# so the pad never lifts off. The base is steered through the null-space
+# so the pad need not lift off to go on (it lifts off to re-tare the sensor,
+# below). The base is steered through the null-space
 # posture (its three joints weighted, the arm's free: the task and the base
 # fix the arm).
 #

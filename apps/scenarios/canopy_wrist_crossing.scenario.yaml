@@ -1,5 +1,5 @@
 # Fig. 8.8: the canopy polished while the arm crosses its straight-wrist
-# configuration. canopy_polishing (the same canopy, task, sweep, gains and
+# configuration. canopy_strip (the same canopy, task, sweep, gains and
 # base), started with the wrist less bent (q5 = 25 deg, q3 = 159 deg: the
 # same tool orientation), so that the sweep takes the wrist straight four
 # times (near 8, 10, 18 and 19 s; det J of the arm alone changes sign).
@@ -19,7 +19,7 @@ description: "Fig. 8.8: polishing the canopy across the arm's straight wrist (si
 robot: puma560_xr4000
 duration: 45.0
 initial: {q: [0, 0, 90, 0, -25, 159, 0, 25, 0]}
-# 500 Hz with the sensor's two options, as canopy_polishing (see there).
+# 500 Hz with the sensor's two options, as canopy_strip (see there).
 plant: {time_step: 0.002, discrete_contact_approximation: sap}
 # The control period (the controller, the loggers): the task section.
 task: {period: 0.002}

@@ -87,6 +87,20 @@ class CoverageStage(Stage):
                 "coverage needs force: !Steps (the landing; the job adds its "
                 "lift-offs after it)"
             )
+        steps = scenario.force.steps
+        if steps and steps[-1].time > scenario.coverage.start_time:
+            raise ConfigError(
+                f"force.steps: the landing's steps must end by coverage.start_time "
+                f"({scenario.coverage.start_time:g} s; the job's own come after), "
+                f"got a step at {steps[-1].time:g} s"
+            )
+        if scenario.coverage.retare_interval > 0 and (
+            not steps or not any(v != 0 for v in steps[-1].wrench[:3])
+        ):
+            raise ConfigError(
+                "coverage.retare_interval: force.steps must end on the force "
+                "the pad presses with (the lift-off is against it), got zero"
+            )
         weights = scenario.controller.posture_weights
         indices = [model.GetJointByName(n).velocity_start() for n in BASE_JOINTS]
         if (not weights or scenario.controller.posture_kp <= 0

@@ -98,9 +98,13 @@ def test_planned_base_path_clears_the_canopy_and_its_jig(job):
 
 def test_every_row_is_polished_once(job):
     rows = [s for s in job.segments if s.kind == "row"]
-    assert len(rows) == len(job.rows_near) + len(job.rows_far)
     planned = sorted(r.y for r in job.rows_near + job.rows_far)
-    assert sorted(s.pad_to[1] for s in rows) == pytest.approx(planned)
+    # each row's y once (the far side's first twice where the turn left
+    # the pad inside it: to its end, then whole)
+    assert sorted(set(np.round([s.pad_to[1] for s in rows], 12))) == pytest.approx(
+        planned
+    )
+    assert len(rows) - len(planned) in (0, 1)
 
 
 def test_base_clearance_hand_computed():
@@ -164,3 +168,28 @@ def test_retares_lift_off_tare_in_free_air_and_land_with_the_pad_still():
         assert all(np.all(force.value_at(t) == 0) for t in ticks)
         assert start + duration < segment.end
         assert force.value_at(segment.end)[2] == 10.0
+
+
+def test_from_the_high_y_side_the_turn_goes_round_the_end_too():
+    """The base starting on the canopy's other side (its high-y line): the
+    plan mirrors, and the base's planned path stays clear of the outline
+    through the turn (a turn chosen from the end alone went across it)."""
+    X_high = RigidTransform([-0.15, 1.27, 1.12])
+    base_high = np.array([0.0, 2.14, -np.pi / 2])
+    settings = JobSettings(margin=0.25, steepest_slope_deg=0.0, overlap=0.0,
+                           speed=0.1)  # fmt: skip
+    job = plan_job(CANOPY, X_high, base_high, settings)
+    assert job.base_lines[0] > job.base_lines[1]  # its near line the high one
+    t = np.arange(0.0, job.end_time, 0.05)
+    xy = np.array([job.base_target(x)[0][:2] for x in t]).T
+    _, outline = base_clearance(xy, 0.315, CANOPY, CANOPY.center_W[:2], [1.44, 0.54])
+    assert outline.min() > 0.0
+
+
+def test_the_far_sides_first_row_is_polished_whole(job):
+    """Where the turn leaves the pad inside the far side's first row, the
+    pad goes to that row's end first and then along the whole row."""
+    turn = next(k for k, s in enumerate(job.segments) if s.kind == "turn")
+    first = job.rows_far[0]
+    xs = [s.pad_to[0] for s in job.segments[turn + 1 : turn + 3]]
+    assert sorted(xs) == pytest.approx(sorted((first.x_start, first.x_end)))

@@ -10,6 +10,7 @@ from opspace.analysis import handling as hd
 from opspace.analysis.qp_law import SingularityRobustQp
 
 RNG = np.random.default_rng(11)
+SEED = 11  # the QP-against-SLSQP test's own draws
 
 
 def _spd(n):
@@ -105,11 +106,16 @@ def test_the_qp_without_active_limits_is_the_regularized_least_squares():
 
 def test_the_qp_keeps_the_torque_and_speed_limits_and_matches_slsqp():
     """An infeasibly large task acceleration with tight torque limits: the
-    QP's solution is within the limits and is SLSQP's on the same problem."""
+    QP's solution is within the limits and is SLSQP's on the same problem.
+    Its own seeded draws: on the module's generator the problem depended on
+    which tests ran before it in the same worker (one draw of some failed
+    SLSQP's match under pytest -n 2 on a subset)."""
     n = 6
-    J, A = RNG.normal(size=(6, n)), _spd(n)
-    h, v = RNG.normal(size=n), RNG.normal(size=n)
-    a = 50 * RNG.normal(size=6)
+    rng = np.random.default_rng(SEED)
+    M = rng.normal(size=(n, n))
+    J, A = rng.normal(size=(6, n)), M @ M.T + n * np.eye(n)
+    h, v = rng.normal(size=n), rng.normal(size=n)
+    a = 50 * rng.normal(size=6)
     tau_max, v_max, T = np.full(n, 20.0), np.full(n, 2.0), 0.01
     qp = SingularityRobustQp(n, tolerance=1e-9, max_iterations=20000)
     sol = qp.solve(J, np.zeros(6), A, h, a, np.zeros(n), v, tau_max, v_max, T)

@@ -31,3 +31,12 @@ def test_planned_pressing_leaves_out_a_lift_offs_ramp_down():
     F = np.array([10, 10, 8, 4, 0, -2, -2, 0, 0, 1, 1, 5, 10, 8, 8, 10.0])
     expected = [1, 1, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1]
     assert planned_pressing(F).astype(int).tolist() == expected
+
+
+def test_a_landing_that_never_touched_down_is_counted():
+    from opspace.analysis.metrics import missed_landings
+
+    pressing = np.array([1, 1, 1, 0, 0, 1, 1, 1, 0, 1, 1], bool)
+    in_contact = np.array([0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 1], bool)
+    assert missed_landings(pressing, in_contact) == 1
+    assert missed_landings(pressing, pressing) == 0
