@@ -139,6 +139,26 @@ def landing_settled_mask(t, pressing, in_contact, settle_time) -> np.ndarray:
     return mask
 
 
+def pressing_runs(F_d, in_contact) -> np.ndarray:
+    """Where the pad is meant to press: :func:`planned_pressing` of each row
+    of ``F_d`` (one or more force axes, k × N or N), any of them, and
+    everything before the first contact (the approach is one run with the
+    landing)."""
+    F_d = np.atleast_2d(np.asarray(F_d, float))
+    pressing = np.zeros(F_d.shape[1], dtype=bool)
+    for row in F_d:
+        pressing |= planned_pressing(row)
+    pressing[: int(np.argmax(in_contact))] = True
+    return pressing
+
+
+def settled_after_landings(t, F_d, in_contact, settle_time) -> np.ndarray:
+    """:func:`landing_settled_mask` of :func:`pressing_runs`: after each
+    landing's settle window, outside the planned lift-offs."""
+    pressing = pressing_runs(F_d, in_contact)
+    return landing_settled_mask(t, pressing, in_contact, settle_time)
+
+
 def missed_landings(pressing, in_contact) -> int:
     """The runs of ``pressing`` samples with no sample in contact (a pad
     that did not land again after a planned lift-off)."""
@@ -192,10 +212,8 @@ def force_figures(
     after = t >= first
     # lost: off the surface where it was meant to press and had settled
     # (not in a planned lift-off: the reference not pushing along any axis)
-    pressing = np.zeros(t.shape, dtype=bool)
-    for axis in axes[axes < 3]:  # the forces (as the law's free-air test)
-        pressing |= planned_pressing(F_desired_T[axis])
-    pressing[: int(np.argmax(in_contact))] = True  # before the first contact
+    forces = F_desired_T[axes[axes < 3]]  # the forces (as the law's free-air test)
+    pressing = pressing_runs(forces, in_contact)
     lost = bool(np.any(~in_contact[landing_settled_mask(t, pressing, in_contact,
                                                         settle_time)]))  # fmt: skip
     # and a landing after a lift-off that never touched down

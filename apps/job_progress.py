@@ -39,11 +39,8 @@ class CanopyProgress:
         self._period, self._next = scenario.task.period, 0.0
         self._first = None
         self._settled = self._in_band = 0
-        self._job, self._t = None, 0.0
-        if getattr(scenario, "coverage", None) is not None:
-            from opspace.diagrams.stages.coverage import plan_for
-
-            self._job = plan_for(scenario, station.X_WT0, station.q0, plant)
+        # the coverage job the stack planned (None without one)
+        self._job, self._t = run.stack.systems.get("coverage_job"), 0.0
 
     def observe(self, root_context) -> None:
         """Once per control tick: the contact, the pad's point, the force."""

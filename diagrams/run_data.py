@@ -67,6 +67,13 @@ class RunData:
         self._memo[key] = True
         return done
 
+    def cached(self, key: str, make):
+        """``make()`` the first time ``key`` is asked, the same object after
+        (what a stage's figures and its pictures both need)."""
+        if key not in self._memo:
+            self._memo[key] = make()
+        return self._memo[key]
+
     def task_det_figures(self) -> dict:
         """``det_J_min_abs`` (the task's rows of the tool's J, square tasks
         only) and the errors after each exit of a singular region

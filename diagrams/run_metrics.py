@@ -37,9 +37,8 @@ def canopy_figures(t, canopy, p_WT, in_contact, f_true_T, F_desired_T, scenario,
     if in_contact.any():
         # after each landing's settle window (the first, and each re-landing
         # after a planned lift-off: the reference not pushing in between)
-        pressing = mx.planned_pressing(F_desired_T[2])
-        pressing[: int(np.argmax(in_contact))] = True
-        settled = mx.landing_settled_mask(t, pressing, in_contact, m.settle_time)
+        settled = mx.settled_after_landings(t, F_desired_T[2], in_contact,
+                                            m.settle_time)  # fmt: skip
         error = np.abs(f_true_T[2] - F_desired_T[2])
         window = settled & in_contact
         out["normal_force_in_band_fraction"] = (
@@ -260,10 +259,8 @@ def _contact_figures(run: RunData, R_WT, f_true_T, f_meas_T, metrics) -> dict:
         series["in_contact"] = in_contact
         if station.canopy is not None and in_contact.any():
             # after each landing has settled (the pad turns to the surface)
-            pressing = mx.planned_pressing(F_desired[2])
-            pressing[: int(np.argmax(in_contact))] = True
-            settled = in_contact & mx.landing_settled_mask(
-                t, pressing, in_contact, m.settle_time
+            settled = in_contact & mx.settled_after_landings(
+                t, F_desired[2], in_contact, m.settle_time
             )
             out["tool_normal_angle_settled_max_deg"] = mx.tool_normal_angle_max_deg(
                 R_WT, normals, settled

@@ -87,7 +87,9 @@ class StackBuilder:
         command_indices: the generalized velocities the logged command
             covers (default all; the arm's with a velocity-controlled base).
         control: "torque" or "velocity" (every joint velocity controlled).
-        systems: every system a stage added, by name.
+        systems: every system a stage added, by name (and the coverage
+            job's plan, ``coverage_job``: its base target and the progress line
+            read it).
         initializers: functions (root context, x) that put a stage's
             systems in their initial state (after the station's): at the
             scenario's initial joint positions when x is None, else from the

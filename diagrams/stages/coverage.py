@@ -53,6 +53,13 @@ def plan_for(scenario, X_WT0, q0, plant):
         raise ConfigError(str(error)) from None
 
 
+def _run_job(run):
+    """A run's job, planned once for its figures and pictures."""
+    station = run.station
+    return run.cached("coverage_job", lambda: plan_for(
+        run.scenario, station.X_WT0, station.q0, station.plant))  # fmt: skip
+
+
 class CoverageStage(Stage):
     name = "coverage"
     # The whole-canopy job: rows over both sides, the base round the end.
@@ -151,7 +158,7 @@ class CoverageStage(Stage):
         )
         run.series["base_xy"] = xy
         run.series["base_clearance_min"] = min(float(jig.min()), float(outline.min()))
-        job = plan_for(scenario, run.station.X_WT0, run.station.q0, plant)
+        job = _run_job(run)
         return {
             "base_jig_clearance_min_m": float(jig.min()),
             "base_canopy_clearance_min_m": float(outline.min()),
@@ -172,8 +179,7 @@ class CoverageStage(Stage):
         center, size, _ = jig_box(canopy)
         p_WT = run.series["p_WT"]
         in_contact = np.asarray(run.series["in_contact"], bool)
-        job = plan_for(run.scenario, run.station.X_WT0, run.station.q0,
-                       run.station.plant)  # fmt: skip
+        job = _run_job(run)
         plot_coverage_job(
             out_dir, footprint_outline(canopy), center, size,
             job, run.series["base_xy"],
