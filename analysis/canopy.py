@@ -93,9 +93,9 @@ class Canopy:
         """The share of the canopy's area under the pad at any of
         ``points_W`` (3 × N, the pad's contact points): the surface within
         ``pad_radius`` of the point, measured in space (:func:`_touched`)."""
-        X, Y, dA = self.area_grid(spacing)
-        touched = _touched(self, X, Y, points_W, pad_radius, spacing)
-        return float(dA[touched].sum() / dA.sum()) if touched.any() else 0.0
+        grid = CoverageGrid(self, pad_radius, spacing)
+        grid.add(points_W)
+        return grid.fraction()
 
     def coverage_by_slope(self, points_W, pad_radius: float,
                           spacing: float = 0.01) -> dict:  # fmt: skip
@@ -104,9 +104,35 @@ class Canopy:
         area touched, or None where the canopy has none}, bands
         :data:`SLOPE_BANDS` and, cumulative, :data:`SLOPES_UP_TO` (the grid
         stops at 80°, the jig's edge)."""
-        X, Y, dA = self.area_grid(spacing)
-        slope_deg = self.slope_deg(X, Y)
-        touched = _touched(self, X, Y, points_W, pad_radius, spacing)
+        grid = CoverageGrid(self, pad_radius, spacing)
+        grid.add(points_W)
+        return grid.by_slope()
+
+
+class CoverageGrid:
+    """The cells of the canopy's area grid under the pad, marked batch by
+    batch of contact points (a run's figures in streaming form): the cells
+    a union of batches marks are those the points all at once mark, so that
+    :meth:`fraction` and :meth:`by_slope` are :meth:`Canopy.coverage` and
+    :meth:`Canopy.coverage_by_slope` of all the points added."""
+
+    def __init__(self, canopy: Canopy, pad_radius: float, spacing: float = 0.01):
+        self._canopy, self._r, self._spacing = canopy, pad_radius, spacing
+        self._X, self._Y, self._dA = canopy.area_grid(spacing)
+        self.touched = np.zeros(self._X.shape, dtype=bool)
+
+    def add(self, points_W) -> None:
+        """Marks the cells within the pad's radius of the 3 × N points."""
+        self.touched |= _touched(self._canopy, self._X, self._Y, points_W,
+                                 self._r, self._spacing)  # fmt: skip
+
+    def fraction(self) -> float:
+        dA, touched = self._dA, self.touched
+        return float(dA[touched].sum() / dA.sum()) if touched.any() else 0.0
+
+    def by_slope(self) -> dict:
+        dA, touched = self._dA, self.touched
+        slope_deg = self._canopy.slope_deg(self._X, self._Y)
         out = {}
         for name, low, high in (*SLOPE_BANDS, *SLOPES_UP_TO):
             band = (slope_deg > low) & (slope_deg <= high)

@@ -25,8 +25,8 @@ def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes, task_rows=None) -> dict
     Returns:
         e_p_W, e_o_W (3×N, m and rad, dφ of 2.46) in the world on the task's
         rows; e_p_T, e_o_T, the same in the tool frame with the force axes
-        zeroed; and the three figures position_error_max_m,
-        position_error_rms_m, orientation_error_max_rad (of e_p_T, e_o_T).
+        zeroed; norm_p, norm_o, their norms per sample; and the three
+        figures of :func:`pose_figures`.
     """
     sigma = np.asarray(motion_axes, dtype=float)
     rows = np.ones(6) if task_rows is None else np.asarray(task_rows, dtype=float)
@@ -46,19 +46,22 @@ def tool_pose_errors(p_WT, R_WT, X_desired, motion_axes, task_rows=None) -> dict
         e_o = sigma[3:, None] * np.einsum("kji,jk->ik", R, e_o_W)
     for e in (e_p_W, e_o_W, e_p, e_o):
         e[:, bad] = np.nan
-    norm_p = np.linalg.norm(e_p, axis=0)
-    norm_o = np.linalg.norm(e_o, axis=0)
+    series = {"e_p_W": e_p_W, "e_o_W": e_o_W, "e_p_T": e_p, "e_o_T": e_o,
+              "norm_p": np.linalg.norm(e_p, axis=0),
+              "norm_o": np.linalg.norm(e_o, axis=0)}  # fmt: skip
+    return series | pose_figures(series["norm_p"], series["norm_o"])
+
+
+def pose_figures(norm_p, norm_o) -> dict:
+    """position_error_max_m, position_error_rms_m, orientation_error_max_rad
+    of the per-sample error norms (NaN where the sample had no reference:
+    left out; None when no sample had one)."""
     valid = np.isfinite(norm_p)
     if not valid.any():
-        return {"e_p_W": e_p_W, "e_o_W": e_o_W, "e_p_T": e_p, "e_o_T": e_o,
-                "position_error_max_m": None, "position_error_rms_m": None,
+        return {"position_error_max_m": None, "position_error_rms_m": None,
                 "orientation_error_max_rad": None}  # fmt: skip
     norm_p, norm_o = norm_p[valid], norm_o[valid]
     return {
-        "e_p_W": e_p_W,
-        "e_o_W": e_o_W,
-        "e_p_T": e_p,
-        "e_o_T": e_o,
         "position_error_max_m": float(norm_p.max()),
         "position_error_rms_m": float(np.sqrt(np.mean(norm_p**2))),
         "orientation_error_max_rad": float(norm_o.max()),
@@ -105,13 +108,18 @@ def torque_figures(tau, per_tick=None, abs_max=None) -> dict:
     }
 
 
-def path_deviation_figures(p_WT, p_desired, mask) -> dict:
+def path_deviations(p_WT, p_desired) -> np.ndarray:
     """The pad's deviation from the planned path in the world's x–y (what a
     ruler on the part measures, whatever the controller's axes): the
     horizontal distance between the tool point and the reference's point at
-    the same sample, max and RMS over the samples of ``mask`` (None where it
-    selects none, or a sample is not finite)."""
-    d = np.linalg.norm(np.asarray(p_WT)[:2] - np.asarray(p_desired)[:2], axis=0)
+    the same sample [m]."""
+    return np.linalg.norm(np.asarray(p_WT)[:2] - np.asarray(p_desired)[:2], axis=0)
+
+
+def path_deviation_figures(d, mask) -> dict:
+    """Max and RMS of the :func:`path_deviations` ``d`` over the samples of
+    ``mask`` (None where it selects none, or a sample is not finite)."""
+    d = np.asarray(d, float)
     d = d[np.asarray(mask, dtype=bool) & np.isfinite(d)]
     if not d.size:
         return {"path_deviation_max_m": None, "path_deviation_rms_m": None}

@@ -116,9 +116,10 @@ def run(
                   file=bar.stream, flush=True)  # fmt: skip
     started = time.perf_counter()
     logs = collect_logs(diagram, outcome.simulator, outcome.decimator)
+    stream = outcome.decimator.stream if outcome.decimator is not None else None
     metrics, data = compute_metrics(
         scenario, diagram.station, logs, outcome.wall_s, outcome.partial,
-        outcome.stopped,
+        outcome.stopped, stream=stream,
     )  # fmt: skip
     series = data.series
     if out_dir is not None:

@@ -32,6 +32,9 @@ class RunData:
         x: the plant's [q; v], aligned.
         pose: :func:`opspace.analysis.metrics.tool_pose_errors`' dictionary.
         series: the derived series the plots draw, filled by the figures.
+        before: for a span of a run (the figures in streaming form), the
+            span before's last sample (``t``, ``x``), or None.
+        t0: the run's first sample time (a span's ``t[0]`` is not it).
     """
 
     scenario: Any
@@ -42,6 +45,8 @@ class RunData:
     x: np.ndarray
     pose: dict
     series: dict = field(default_factory=dict)
+    before: dict | None = None
+    t0: float | None = None
     _memo: dict = field(default_factory=dict)
 
     @property
@@ -112,13 +117,14 @@ def det_J_task(plant, tool, q, task_rows, every: int = 10):
     return (float(np.abs(valid).min()) if valid.size else None), dets
 
 
-def det_J_arm(plant, tool, q, arm_joints, every: int = 10):
+def det_J_arm(plant, tool, q, arm_joints, every: int = 10, start: int = 0):
     """det of the 6 × 6 Jacobian of the arm alone (its columns of the tool's
-    J: Fig. 8.8), every ``every`` samples; (min |det|, the series)."""
+    J: Fig. 8.8), every ``every`` samples of the run (``q`` a span of it
+    from its ``start``-th sample); (min |det|, the series)."""
     context = plant.CreateDefaultContext()
     columns = [plant.GetJointByName(j).velocity_start() for j in arm_joints]
     dets = np.full(q.shape[1], np.nan)
-    for k in range(0, q.shape[1], every):
+    for k in range(-start % every, q.shape[1], every):
         plant.SetPositions(context, q[:, k])
         dets[k] = np.linalg.det(ts.jacobian(plant, context, tool)[:, columns])
     valid = dets[np.isfinite(dets)]

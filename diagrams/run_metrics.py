@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from opspace.analysis import metrics as mx
+from opspace.analysis.canopy import CoverageGrid
 from opspace.diagrams.run_data import RunData, det_J_arm
 from opspace.diagrams.scenario import Scenario
 from opspace.diagrams.stages import active_stages
@@ -25,13 +26,15 @@ def _one_dof_joints(plant) -> list[str]:
     ]
 
 
-def canopy_figures(t, canopy, p_WT, in_contact, f_true_T, F_desired_T, scenario,
-                   metrics, p_desired) -> dict:  # fmt: skip
+def canopy_figures(columns, grid, scenario, metrics) -> dict:
     """The canopy's figures: the normal force in its band after contact
-    settles, the share of the canopy the pad touched, the tangential error
-    (on the tool's motion axes) and the path's deviation in the world's x–y
-    (in settled contact)."""
+    settles, the share of the canopy the pad touched (``grid``: the
+    :class:`~opspace.analysis.canopy.CoverageGrid` of the contact points),
+    the tangential error (on the tool's motion axes) and the path's
+    deviation in the world's x–y (in settled contact)."""
     m = scenario.metrics
+    t, in_contact = columns["t"], columns["in_contact"]
+    f_true_T, F_desired_T = columns["f_true_T"], columns["F_desired"]
     out = {}
     if in_contact.any():
         # after each landing's settle window (the first, and each re-landing
@@ -52,16 +55,13 @@ def canopy_figures(t, canopy, p_WT, in_contact, f_true_T, F_desired_T, scenario,
             float(np.mean(in_contact[settled] & (error[settled] <= m.force_band)))
             if settled.any() else None
         )  # fmt: skip
-        out["canopy_coverage_fraction"] = canopy.coverage(
-            p_WT[:, in_contact], pad_radius=0.045
-        )
-        out.update(mx.path_deviation_figures(p_WT, p_desired, window))
-        bands = canopy.coverage_by_slope(p_WT[:, in_contact], pad_radius=0.045)
-        for band, share in bands.items():
+        out["canopy_coverage_fraction"] = grid.fraction()
+        out.update(mx.path_deviation_figures(columns["d"], window))
+        for band, share in grid.by_slope().items():
             out[f"canopy_coverage_slope_{band}_fraction"] = share
     else:
         out["canopy_coverage_fraction"] = 0.0
-        out.update(mx.path_deviation_figures(p_WT, p_desired, in_contact))
+        out.update(mx.path_deviation_figures(columns["d"], in_contact))
     # The motion axes are the tool's x, y (and z rotation): the tangential error.
     out["tangential_error_max_m"] = metrics["position_error_max_m"]
     return out
@@ -83,7 +83,7 @@ def surface_references(X_desired, p_WT, R_WT) -> np.ndarray:
     return lifted
 
 
-def _align(scenario, station, logs) -> RunData:
+def align(scenario, station, logs) -> RunData:
     """The run's logs aligned (see :mod:`opspace.diagrams.run_data`)."""
     # The loggers publish at t_k before the discrete updates at t_k, and the
     # discrete plant's (sampled) output ports still report the state sampled
@@ -99,6 +99,100 @@ def _align(scenario, station, logs) -> RunData:
     return RunData(scenario, station, logs, s, t, logs["state"][:, s:], pose={})
 
 
+def _arm_joints(plant) -> list[str] | None:
+    """The arm's six joints of a robot on a base (Fig. 8.8's det J_arm), or
+    None."""
+    arm = [j for j in _one_dof_joints(plant) if not j.startswith("base_")]
+    return arm if len(arm) == 6 and plant.num_velocities() > 6 else None
+
+
+def derive(run: RunData, start: int = 0) -> tuple[dict, dict, np.ndarray]:
+    """What every figure of ``run``'s samples is made of, sample by sample
+    (a whole run, or a span of one whose first sample is the run's
+    ``start``-th): (the series the plots draw, the per-sample columns the
+    figures reduce (:func:`reduce_figures`), the contact points for the
+    canopy's coverage grid)."""
+    scenario, station = run.scenario, run.station
+    plant = station.plant
+    nq = plant.num_positions()
+    t, x = run.t, run.x
+    X_desired, F_desired = (
+        run.reference_log("X_desired"),
+        run.reference_log("F_desired"),
+    )
+    context = plant.CreateDefaultContext()
+    tool = plant.GetFrameByName(scenario.task.operational_frame)
+    sensor_frame = plant.GetFrameByName(scenario.task.sensor_frame)
+    # (welded: T's pose in S is the same at every q; the default context's)
+    X_TS = sensor_frame.CalcPose(context, tool)
+    R_TS, p_TS_T = X_TS.rotation().matrix(), X_TS.translation()
+    p_WT = np.zeros((3, t.size))
+    R_WT = np.empty((t.size, 3, 3))
+    for k in range(t.size):
+        plant.SetPositions(context, x[:nq, k])
+        X = tool.CalcPoseInWorld(context)
+        p_WT[:, k] = X.translation()
+        R_WT[k] = X.rotation().matrix()
+    sigma = scenario.controller.motion_axes
+    tracked = X_desired
+    if scenario.controller.surface_following:  # the reference the law tracked
+        tracked = surface_references(X_desired, p_WT, R_WT)
+    pose = mx.tool_pose_errors(
+        p_WT, R_WT, tracked, sigma, scenario.controller.task_rows
+    )
+    run.pose.update(pose)
+
+    # Wrenches in the tool frame, as exerted on the environment (-F_env); the
+    # sensor's [f; m] is about S's origin: the moment shifted to T.
+    def in_T(F_S):
+        f, m = -(R_TS @ F_S[:3]), -(R_TS @ F_S[3:])
+        return np.vstack([f, m + np.cross(p_TS_T, f, axis=0)])
+
+    f_true_T = in_T(run.state_log("wrench_true"))
+    measured_S = run.state_log("wrench_measured")
+    if "tare_state" in run.logs:  # what the controller read: less its zero
+        measured_S = measured_S - run.state_log("tare_state")
+    f_meas_T = in_T(measured_S)
+    m = scenario.metrics
+    in_contact = np.linalg.norm(f_true_T[:3], axis=0) > m.contact_threshold
+    series = {
+        "t": t, "e_p_T": pose["e_p_T"], "e_o_T": pose["e_o_T"],
+        "e_p_W": pose["e_p_W"], "e_o_W": pose["e_o_W"], "f_true_T": f_true_T,
+        "f_meas_T": f_meas_T, "F_desired_T": F_desired, "v": x[nq:], "p_WT": p_WT,
+    }  # fmt: skip
+    columns = {
+        "t": t.copy(), "norm_p": pose["norm_p"], "norm_o": pose["norm_o"],
+        "v_max": np.abs(x[nq:]).max(axis=0), "finite": np.isfinite(x).all(axis=0),
+        "F_desired": F_desired.copy(), "f_true_T": f_true_T, "f_meas_T": f_meas_T,
+        "in_contact": in_contact,
+    }  # fmt: skip
+    normals = None
+    if station.surfaces:
+        normals = np.tile(station.surfaces[0].normal_W, (t.size, 1))
+    canopy = station.canopy
+    if canopy is not None:
+        normals = canopy.normals(p_WT)
+        columns["d"] = mx.path_deviations(p_WT, X_desired[:3])
+    if normals is not None and t.size and 0 in sigma:
+        columns["angle"] = mx.tool_normal_angles_deg(R_WT, normals)
+        series["normal_angle_deg"] = columns["angle"]
+        series["in_contact"] = in_contact
+    path = _path_columns(scenario, plant, X_desired[:3], t, canopy)
+    columns.update({k: v for k, v in path.items() if k != "t"})
+    if (arm := _arm_joints(plant)) is not None:
+        _, series["det_J_arm"] = det_J_arm(plant, tool, x[:nq], arm, start=start)
+        columns["det_J_arm"] = series["det_J_arm"]
+    return series, columns, p_WT[:, in_contact]
+
+
+def coverage_grid(station):
+    """The canopy's coverage grid of the figures (the pad a 45 mm disc), or
+    None without a canopy."""
+    if station.canopy is None:
+        return None
+    return CoverageGrid(station.canopy, pad_radius=0.045)
+
+
 def compute_metrics(
     scenario: Scenario,
     station: Station,
@@ -106,6 +200,7 @@ def compute_metrics(
     wall: float,
     partial: bool,
     stopped: str | None = None,
+    stream=None,
 ) -> tuple[dict, RunData]:
     """The run's figures (``metrics.json``, docs/metrics.md), and the aligned
     run with the derived series the plots draw (tool-frame errors and
@@ -118,11 +213,12 @@ def compute_metrics(
         wall: wall-clock seconds of the simulation.
         partial: the run was interrupted or stopped.
         stopped: when and why Drake stopped it, or None.
+        stream: the run's :class:`~opspace.diagrams.run_stream.StreamingFigures`
+            (every control tick's, the logs decimated): the figures are its,
+            the logs give the series only.
     """
-    plant = station.plant
-    nq = plant.num_positions()
-    run = _align(scenario, station, logs)
-    t, x = run.t, run.x
+    run = align(scenario, station, logs)
+    t = run.t
     if t.size < 2:  # stopped before its second control tick: no figures
         run.series["t"] = t
         return {
@@ -133,142 +229,98 @@ def compute_metrics(
             "warnings": ["the run stopped before its second control tick: no "
                          "figures"],
         }, run  # fmt: skip
-    X_desired, F_desired = (
-        run.reference_log("X_desired"),
-        run.reference_log("F_desired"),
-    )
-    context = plant.CreateDefaultContext()
-    tool = plant.GetFrameByName(scenario.task.operational_frame)
-    sensor_frame = plant.GetFrameByName(scenario.task.sensor_frame)
-    p_WT = np.zeros((3, t.size))
-    R_WT = []
-    R_TS = None
-    for k in range(t.size):
-        plant.SetPositions(context, x[:nq, k])
-        X = tool.CalcPoseInWorld(context)
-        p_WT[:, k] = X.translation()
-        R_WT.append(X.rotation().matrix())
-        if R_TS is None:
-            R_TS = sensor_frame.CalcPose(context, tool).rotation().matrix()
-    sigma = scenario.controller.motion_axes
-    tracked = X_desired
-    if scenario.controller.surface_following:  # the reference the law tracked
-        tracked = surface_references(X_desired, p_WT, R_WT)
-    pose = mx.tool_pose_errors(
-        p_WT, R_WT, tracked, sigma, scenario.controller.task_rows
-    )
-    run.pose.update(pose)
-    metrics = {
-        "position_error_max_m": pose["position_error_max_m"],
-        "position_error_rms_m": pose["position_error_rms_m"],
-        "orientation_error_max_rad": pose["orientation_error_max_rad"],
-        "joint_speed_max_rad_s": float(np.abs(x[nq:]).max()),
-    }
-    metrics.update(mx.torque_figures(
+    series, columns, points = derive(run)
+    run.series.update(series)
+    torque = mx.torque_figures(
         logs["tau"], logs.get("tau_jump_per_tick"), logs.get("tau_abs_max")
-    ))  # fmt: skip
-
-    # Wrenches in the tool frame, as exerted on the environment (-F_env).
-    def to_T(F_S):
-        R6 = np.zeros((6, 6))
-        R6[:3, :3] = R6[3:, 3:] = R_TS
-        return -(R6 @ F_S)
-
-    # The sensor's [f; m] is about S's origin; shift the moment to T.
-    context_T = plant.CreateDefaultContext()
-    p_TS_T = sensor_frame.CalcPose(context_T, tool).translation()
-
-    def shift_to_T(F_T_at_S):
-        f, m = F_T_at_S[:3], F_T_at_S[3:]
-        return np.vstack([f, m + np.cross(p_TS_T, f, axis=0)])
-
-    f_true_T = shift_to_T(to_T(run.state_log("wrench_true")))
-    measured_S = run.state_log("wrench_measured")
-    if "tare_state" in run.logs:  # what the controller read: less its zero
-        measured_S = measured_S - run.state_log("tare_state")
-    f_meas_T = shift_to_T(to_T(measured_S))
-    series = run.series
-    series.update({
-        "t": t,
-        "e_p_T": pose["e_p_T"],
-        "e_o_T": pose["e_o_T"],
-        "e_p_W": pose["e_p_W"],
-        "e_o_W": pose["e_o_W"],
-        "f_true_T": f_true_T,
-        "f_meas_T": f_meas_T,
-        "F_desired_T": F_desired,
-        "v": x[nq:],
-        "p_WT": p_WT,
-    })  # fmt: skip
-    force_axes = [i for i in range(6) if sigma[i] == 0]
-    if force_axes:
-        metrics.update(_contact_figures(run, R_WT, f_true_T, f_meas_T, metrics))
-    for stage in active_stages(scenario):
-        metrics.update(stage.metrics(run))
-    arm_joints = [j for j in _one_dof_joints(plant) if not j.startswith("base_")]
-    if len(arm_joints) == 6 and plant.num_velocities() > 6:
-        metrics["det_J_arm_min_abs"], series["det_J_arm"] = det_J_arm(
-            plant, tool, x[:nq], arm_joints
-        )
-    simulated = float(t[-1]) if t.size else 0.0
-    metrics["simulated_time_s"] = simulated
-    metrics["real_time_factor"] = simulated / wall if wall > 0 else None
+    )
+    if stream is not None and stream.samples >= 2:
+        for stage in active_stages(scenario):
+            stage.series(run)
+        return stream.figures(torque, wall, partial, stopped), run
+    grid = coverage_grid(station)
+    if grid is not None:
+        grid.add(points)
     diagnostics = Diagnostics(logs["diagnostics"])
-    metrics["saturated_fraction"] = float(np.mean(diagnostics.saturated > 0))
-    metrics["safe_mode_fraction"] = float(np.mean(diagnostics.safe_mode > 0))
-    metrics["non_finite_state"] = bool(not np.isfinite(x).all())
-    metrics["partial"] = partial
-    metrics["stopped"] = stopped
-    metrics["warnings"] = run_warnings(scenario, plant, metrics, X_desired[:3], t,
-                                       station.canopy)  # fmt: skip
-    return metrics, run
+    counts = (float(np.mean(diagnostics.saturated > 0)),
+              float(np.mean(diagnostics.safe_mode > 0)))  # fmt: skip
+    metrics = reduce_figures(
+        scenario, station, columns, grid, torque, counts,
+        lambda: [stage.metrics(run) for stage in active_stages(scenario)],
+    )  # fmt: skip
+    return finish(metrics, t[-1], wall, partial, stopped), run
 
 
-def _contact_figures(run: RunData, R_WT, f_true_T, f_meas_T, metrics) -> dict:
+def reduce_figures(scenario, station, columns, grid, torque, fractions,
+                   stage_figures) -> dict:  # fmt: skip
+    """The figures of a run from :func:`derive`'s columns (a whole run's, or
+    its spans' end to end): ``grid`` the canopy's coverage grid (or None),
+    ``torque`` :func:`~opspace.analysis.metrics.torque_figures`,
+    ``fractions`` (saturated, safe mode) of the control ticks,
+    ``stage_figures()`` the active stages' figures (a list of dicts)."""
+    sigma = scenario.controller.motion_axes
+    metrics = mx.pose_figures(columns["norm_p"], columns["norm_o"])
+    metrics["joint_speed_max_rad_s"] = float(columns["v_max"].max())
+    metrics.update(torque)
+    if 0 in sigma:
+        metrics.update(_contact_figures(scenario, station, columns, grid, metrics))
+    for figures in stage_figures():
+        metrics.update(figures)
+    if "det_J_arm" in columns:
+        dets = columns["det_J_arm"][np.isfinite(columns["det_J_arm"])]
+        metrics["det_J_arm_min_abs"] = float(np.abs(dets).min()) if dets.size else None
+    metrics["simulated_time_s"] = float(columns["t"][-1])
+    metrics["saturated_fraction"], metrics["safe_mode_fraction"] = fractions
+    metrics["non_finite_state"] = bool(not columns["finite"].all())
+    metrics["warnings"] = run_warnings(scenario, station.plant, metrics,
+                                       columns=columns)  # fmt: skip
+    return metrics
+
+
+#: The keys that close metrics.json, in order: how the run ran.
+TAIL = ("simulated_time_s", "real_time_factor", "saturated_fraction",
+        "safe_mode_fraction", "non_finite_state", "partial", "stopped",
+        "warnings")  # fmt: skip
+
+
+def finish(metrics, t_end, wall, partial, stopped) -> dict:
+    """:func:`reduce_figures`' figures and how the run ran, in
+    metrics.json's order (:data:`TAIL` last)."""
+    simulated = float(t_end)
+    tail = {"simulated_time_s": simulated,
+            "real_time_factor": simulated / wall if wall > 0 else None,
+            "partial": partial, "stopped": stopped}  # fmt: skip
+    out = {k: v for k, v in metrics.items() if k not in TAIL}
+    for key in TAIL:
+        out[key] = tail[key] if key in tail else metrics[key]
+    return out
+
+
+def _contact_figures(scenario, station, columns, grid, metrics) -> dict:
     """The force figures of a run with force-controlled axes: the force
     error, the band, contact loss; on a plate or the canopy the tool axis
     against the surface normal; on the canopy its own figures."""
-    scenario, station, t, series = run.scenario, run.station, run.t, run.series
-    p_WT, F_desired = series["p_WT"], series["F_desired_T"]
+    t, F_desired, in_contact = columns["t"], columns["F_desired"], columns["in_contact"]
     m = scenario.metrics
     out = mx.force_figures(
-        t, f_true_T, F_desired, scenario.controller.motion_axes,
+        t, columns["f_true_T"], F_desired, scenario.controller.motion_axes,
         settle_time=m.settle_time, band=m.force_band,
-        contact_threshold=m.contact_threshold, f_measured_T=f_meas_T,
+        contact_threshold=m.contact_threshold, f_measured_T=columns["f_meas_T"],
     )  # fmt: skip
-    in_contact = np.linalg.norm(f_true_T[:3], axis=0) > m.contact_threshold
-    normals = None
-    if station.surfaces:
-        normals = np.tile(station.surfaces[0].normal_W, (t.size, 1))
     if station.canopy is not None:
-        normals = station.canopy.normals(p_WT)
-        out.update(
-            canopy_figures(
-                t,
-                station.canopy,
-                p_WT,
-                in_contact,
-                f_true_T,
-                F_desired,
-                scenario,
-                metrics,
-                run.reference_log("X_desired")[:3],
-            )  # fmt: skip
-        )
-    if normals is not None and t.size:
-        angles = mx.tool_normal_angles_deg(R_WT, normals)
+        out.update(canopy_figures(columns, grid, scenario, metrics))
+    if "angle" in columns:
+        angles = columns["angle"]
         out["tool_normal_angle_max_deg"] = mx.tool_normal_angle_max_deg(
-            R_WT, normals, in_contact, angles
+            None, None, in_contact, angles
         )
-        series["normal_angle_deg"] = angles
-        series["in_contact"] = in_contact
         if station.canopy is not None and in_contact.any():
             # after each landing has settled (the pad turns to the surface)
             settled = in_contact & mx.settled_after_landings(
                 t, F_desired[2], in_contact, m.settle_time
             )
             out["tool_normal_angle_settled_max_deg"] = mx.tool_normal_angle_max_deg(
-                R_WT, normals, settled, angles
+                None, None, settled, angles
             )
     return out
 
@@ -303,23 +355,26 @@ def reach_bound(plant, frame_name: str) -> tuple[object, float] | None:
     return base, total
 
 
-def run_warnings(scenario, plant, metrics: dict, p_desired, t=None,
-                 canopy=None) -> list[str]:  # fmt: skip
+def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
+                 canopy=None, columns=None) -> list[str]:  # fmt: skip
     """Questionable runs, said in words: a large share of saturated ticks,
     the safe mode, a reference that leaves the robot's reach (a fixed-base
     robot: the distance from its base body beyond the chain's length), a
     planned path that leaves the canopy's footprint (its x–y where the
     canopy has no surface: with ``surface_following`` the pad is then sent
-    over the rim)."""
+    over the rim). The path from ``p_desired`` (3 × N, at the times ``t``,
+    over ``canopy``) or from :func:`derive`'s ``columns`` (``t``, ``off``,
+    ``far``)."""
+    if columns is None:
+        columns = _path_columns(scenario, plant, p_desired, t, canopy)
     warnings = []
-    if canopy is not None and t is not None:
-        finite = np.isfinite(p_desired).all(axis=0)
-        off = finite & ~np.isfinite(canopy.height(p_desired[0], p_desired[1]))
+    if "off" in columns:
+        off = columns["off"]
         if off.any():
             warnings.append(
                 f"the planned path leaves the canopy's footprint (x, y) from t = "
-                f"{t[np.argmax(off)]:.2f} s, in {100 * off.mean():.1f} % of the "
-                "samples"
+                f"{columns['t'][np.argmax(off)]:.2f} s, in {100 * off.mean():.1f} % "
+                "of the samples"
             )
     planned = metrics.get("base_planned_clearance_min_m")
     if planned is not None and planned < 0:
@@ -351,17 +406,31 @@ def run_warnings(scenario, plant, metrics: dict, p_desired, t=None,
             f"the controller was in safe mode (non-finite inputs) in "
             f"{100 * safe:.2f} % of the control ticks"
         )
-    if scenario.base is None:
-        bound = reach_bound(plant, scenario.task.operational_frame)
-        finite = p_desired[:, np.isfinite(p_desired).all(axis=0)]
-        if bound is not None and finite.size:
-            base, reach = bound
-            context = plant.CreateDefaultContext()
-            p_base = base.EvalPoseInWorld(context).translation()
-            far = float(np.linalg.norm(finite - p_base[:, None], axis=0).max())
-            if far > reach:
-                warnings.append(
-                    f"the reference leaves the robot's reach: {far:.3f} m from "
-                    f"{base.name()}, the arm reaches at most {reach:.3f} m"
-                )
+    far = columns.get("far")
+    if far is not None and np.isfinite(far).any():
+        base, reach = reach_bound(plant, scenario.task.operational_frame)
+        farthest = float(far[np.isfinite(far)].max())
+        if farthest > reach:
+            warnings.append(
+                f"the reference leaves the robot's reach: {farthest:.3f} m from "
+                f"{base.name()}, the arm reaches at most {reach:.3f} m"
+            )
     return warnings
+
+
+def _path_columns(scenario, plant, p_desired, t, canopy) -> dict:
+    """:func:`derive`'s path columns of the planned points ``p_desired``."""
+    p_desired = np.asarray(p_desired, float)
+    finite = np.isfinite(p_desired).all(axis=0)
+    columns = {"t": t}
+    if canopy is not None and t is not None:
+        with np.errstate(invalid="ignore"):
+            height = canopy.height(p_desired[0], p_desired[1])
+        columns["off"] = finite & ~np.isfinite(height)
+    if scenario.base is None and (bound := reach_bound(
+            plant, scenario.task.operational_frame)) is not None:  # fmt: skip
+        p_base = bound[0].EvalPoseInWorld(plant.CreateDefaultContext()).translation()
+        columns["far"] = np.where(
+            finite, np.linalg.norm(np.where(finite, p_desired, 0.0) - p_base[:, None],
+                                   axis=0), np.nan)  # fmt: skip
+    return columns

@@ -28,6 +28,7 @@ from pydrake.systems.primitives import LogVectorOutput
 
 from opspace.analysis.metrics import per_tick_jumps
 from opspace.diagrams.controller_stack import ControllerStack, make_controller_stack
+from opspace.diagrams.run_stream import StreamingFigures, streams
 from opspace.diagrams.scenario import Scenario
 from opspace.diagrams.stages import active_stages
 from opspace.diagrams.station import Station, make_station
@@ -245,6 +246,11 @@ class _Decimator:
         self._tau_last = None  # the last tick's τ of the previous drain
         self._tau_jumps: list[np.ndarray] = []
         self._tau_abs_max = 0.0
+        #: the figures at every tick (None: a stage's need the whole run)
+        self.stream = None
+        if streams(run.scenario):
+            self.stream = StreamingFigures(run.scenario, run.station,
+                                           self._reference_logs)  # fmt: skip
 
     def maybe_drain(self, context) -> None:
         if context.get_time() >= self._next_drain:
@@ -260,6 +266,7 @@ class _Decimator:
         return data[:, keep].copy(), times[keep].copy()
 
     def drain(self, context) -> None:
+        chunks = {}
         for name, sink in self._run.loggers.items():
             log = sink.GetMutableLog(sink.GetMyMutableContextFromRoot(context))
             data, times = log.data(), log.sample_times()
@@ -267,7 +274,11 @@ class _Decimator:
                 self._per_tick_torque(data)
             self._kept[name].append(self._select(name, data, times))
             self._seen[name] += times.size
+            if self.stream is not None:
+                chunks[name] = (data.copy(), times.copy())
             log.Clear()
+        if self.stream is not None:
+            self.stream.feed(chunks)
 
     def _per_tick_torque(self, tau) -> None:
         full = tau if self._tau_last is None else np.hstack([self._tau_last, tau])

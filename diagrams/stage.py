@@ -179,8 +179,34 @@ class Stage:
         """Around the controller's outputs."""
 
     def metrics(self, run: RunData) -> dict:
-        """This stage's figures of a run (its series into ``run.series``)."""
+        """This stage's figures of a run (its series into ``run.series``):
+        :meth:`series`, then :meth:`figures` of :meth:`columns`. A stage
+        that overrides it has no figures in streaming form."""
+        self.series(run)
+        return self.figures(self.columns(run), run)
+
+    @property
+    def streams(self) -> bool:
+        """Whether its figures come in streaming form: :meth:`columns` of
+        the run's spans end to end give :meth:`figures` what the whole
+        run's would (the run's figures then at every control tick while its
+        logs are decimated, ``runner._Decimator``)."""
+        return type(self).metrics is Stage.metrics
+
+    def series(self, run: RunData) -> None:
+        """Its series of a run (for the plots) into ``run.series``."""
+
+    def columns(self, run: RunData) -> dict:
+        """Its per-sample columns of a run or of a span of one (a span's
+        ``run.before``: the span before's last sample, or None): arrays
+        along the samples, which the spans' give end to end."""
         del run
+        return {}
+
+    def figures(self, columns: dict, run: RunData) -> dict:
+        """Its figures from :meth:`columns` (the whole run's, or its spans'
+        end to end; ``run``: the run, its ``t`` every sample's)."""
+        del columns, run
         return {}
 
     def plots(self, out_dir: Path, run: RunData, title: str) -> None:

@@ -111,20 +111,31 @@ class BaseStage(Stage):
         ]  # fmt: skip
         stack.command_indices = arm
 
-    def metrics(self, run) -> dict:
-        plant, nq, x = run.plant, run.nq, run.x
+    def _indices(self, run):
+        plant, nq = run.plant, run.nq
         joints = [plant.GetJointByName(j) for j in run.scenario.base.joints]
-        iq = [j.position_start() for j in joints]
-        iv = [nq + j.velocity_start() for j in joints]
-        xy = x[iq[:2]]
-        command = run.reference_log("base_command")
-        error = command[:2] - x[iv[:2]]
-        run.series["base_q"] = x[iq]
-        run.series["base_v"] = x[iv]
-        run.series["base_command"] = command
+        return ([j.position_start() for j in joints],
+                [nq + j.velocity_start() for j in joints])  # fmt: skip
+
+    def series(self, run) -> None:
+        iq, iv = self._indices(run)
+        run.series["base_q"] = run.x[iq]
+        run.series["base_v"] = run.x[iv]
+        run.series["base_command"] = run.reference_log("base_command")
+
+    def columns(self, run) -> dict:
+        iq, iv = self._indices(run)
+        xy = run.x[iq[:2]]
+        if run.before is not None:  # the step from the span before's last
+            xy = np.hstack([run.before["x"][iq[:2], None], xy])
+        error = run.reference_log("base_command")[:2] - run.x[iv[:2]]
+        return {"step": np.linalg.norm(np.diff(xy, axis=1), axis=0),
+                "velocity_error": np.linalg.norm(error, axis=0)}  # fmt: skip
+
+    def figures(self, columns, run) -> dict:
         return {
-            "base_travel_m": float(np.sum(np.linalg.norm(np.diff(xy, axis=1), axis=0))),
-            "base_velocity_error_max": float(np.linalg.norm(error, axis=0).max()),
+            "base_travel_m": float(np.sum(columns["step"])),
+            "base_velocity_error_max": float(columns["velocity_error"].max()),
         }
 
     def plots(self, out_dir, run, title) -> None:

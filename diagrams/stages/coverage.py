@@ -55,15 +55,26 @@ def plan_for(scenario, X_WT0, q0, plant):
         raise ConfigError(str(error)) from None
 
 
-def robot_canopy_clearance(station, canopy_name: str, t, x,
-                           every: float = 0.1) -> np.ndarray:  # fmt: skip
+def robot_canopy_clearance(station, canopy_name: str, t, x, every: float = 0.1,
+                           t0=None, before=None) -> np.ndarray:  # fmt: skip
     """The least signed distance [m] between the canopy's collision shape
     and the robot's other collision geometry (its pad's and the chassis's
     excepted: the pad is meant to touch, the chassis passes under the rim,
-    see ``station._chassis_passes_under``), at the samples of (t, x) every
-    ``every`` s; SceneGraph's query (a mesh canopy: its convex hull)."""
+    see ``station._chassis_passes_under``), at the first sample at or after
+    each of t0, t0 + ``every``, ... (t0 the run's start, default ``t[0]``;
+    within 1 ns), SceneGraph's query (a mesh canopy: its convex hull). For
+    a span of a run, ``before`` the span before's last sample time: the
+    times up to it were that span's."""
     from opspace.diagrams.station import canopy_geometries
 
+    t = np.asarray(t, float)
+    t0 = t[0] if t0 is None else t0
+    targets = np.arange(t0, t[-1] + 1e-9, every) - 1e-9
+    if before is not None:
+        targets = targets[targets > before]
+    picks = np.unique(np.searchsorted(t, targets))
+    if not picks.size:
+        return np.empty(0)
     plant, scene_graph = station.plant, station.scene_graph
     canopy = canopy_geometries(plant, scene_graph, canopy_name)
     skip = {"chassis", "ft_sensor"}
@@ -75,12 +86,10 @@ def robot_canopy_clearance(station, canopy_name: str, t, x,
     plant_context = plant.CreateDefaultContext()
     sg_context = scene_graph.CreateDefaultContext()
     poses = scene_graph.get_source_pose_port(plant.get_source_id())
-    t = np.asarray(t, float)
-    picks = np.unique(np.searchsorted(t, np.arange(t[0], t[-1] + 1e-9, every)))
     out = np.empty(len(picks))
     nq = plant.num_positions()
     for k, i in enumerate(picks):
-        plant.SetPositions(plant_context, x[:nq, min(i, len(t) - 1)])
+        plant.SetPositions(plant_context, x[:nq, i])
         poses.FixValue(
             sg_context, plant.get_geometry_pose_output_port().Eval(plant_context)
         )
@@ -180,33 +189,44 @@ class CoverageStage(Stage):
             stack.controller.GetInputPort("posture_desired"),
         )
 
-    def metrics(self, run) -> dict:
+    def _clearance(self, run, xy):
         from opspace.analysis.coverage_base import base_clearance
         from opspace.diagrams.station import jig_box
 
-        scenario = run.scenario
-        plant = run.station.plant
-        canopy = run.station.canopy
-        indices = [plant.GetJointByName(n).position_start() for n in BASE_JOINTS]
-        xy = run.x[indices[:2]]
+        settings, canopy = run.scenario.coverage, run.station.canopy
         center, size, _ = jig_box(canopy)
-        settings = scenario.coverage
-        jig, outline = base_clearance(
+        return base_clearance(
             xy, settings.base_radius, canopy, center, size,
             settings.pedestal_radius if settings.under_rim else None,
         )  # fmt: skip
+
+    def _base_xy(self, run):
+        plant = run.station.plant
+        indices = [plant.GetJointByName(n).position_start() for n in BASE_JOINTS]
+        return run.x[indices[:2]]
+
+    def series(self, run) -> None:
+        xy = self._base_xy(run)
+        jig, outline = run.cached("base_clearance", lambda: self._clearance(run, xy))
         run.series["base_xy"] = xy
         run.series["base_clearance_min"] = min(float(jig.min()), float(outline.min()))
+
+    def columns(self, run) -> dict:
+        xy = self._base_xy(run)
+        jig, outline = run.cached("base_clearance", lambda: self._clearance(run, xy))
+        before = None if run.before is None else run.before["t"]
         robot = robot_canopy_clearance(
-            run.station, scenario.environment.canopy.name, run.t, run.x
-        )
+            run.station, run.scenario.environment.canopy.name, run.t, run.x,
+            t0=run.t0, before=before,
+        )  # fmt: skip
+        return {"jig": jig, "outline": outline, "robot": robot}
+
+    def figures(self, columns, run) -> dict:
+        jig, outline, robot = columns["jig"], columns["outline"], columns["robot"]
         job = _run_job(run)
         planned = np.array([job.base_target(t)[0][:2]
                             for t in np.arange(0.0, job.end_time, 0.1)]).T  # fmt: skip
-        planned_clearance = min(c.min() for c in base_clearance(
-            planned, settings.base_radius, canopy, center, size,
-            settings.pedestal_radius if settings.under_rim else None,
-        ))  # fmt: skip
+        planned_clearance = min(c.min() for c in self._clearance(run, planned))
         return {
             "base_jig_clearance_min_m": float(jig.min()),
             "base_canopy_clearance_min_m": float(outline.min()),

@@ -238,14 +238,15 @@ def test_the_surface_reference_puts_the_error_in_the_tangent_plane():
 
 
 def test_path_deviation_is_the_horizontal_distance_to_the_planned_point():
-    from opspace.analysis.metrics import path_deviation_figures
+    from opspace.analysis.metrics import path_deviation_figures, path_deviations
 
     p = np.array([[0.0, 0.3, 1.0, 5.0], [0.0, 0.4, 1.0, 5.0], [0.0, -9.0, 7.0, 0.0]])
     p_d = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]])
     # distances 0, 0.5, 1 (the z difference counts for nothing), and 7.07 off
     # the mask
-    out = path_deviation_figures(p, p_d, [True, True, True, False])
+    d = path_deviations(p, p_d)
+    out = path_deviation_figures(d, [True, True, True, False])
     assert out["path_deviation_max_m"] == pytest.approx(1.0)
     assert out["path_deviation_rms_m"] == pytest.approx(np.sqrt((0.25 + 1.0) / 3))
-    none = path_deviation_figures(p, p_d, [False] * 4)
+    none = path_deviation_figures(d, [False] * 4)
     assert none == {"path_deviation_max_m": None, "path_deviation_rms_m": None}

@@ -1,0 +1,96 @@
+"""The figures in streaming form (diagrams/run_stream.py) against the batch
+figures of the same run's full-rate logs: every figure to 1e-12
+(``real_time_factor`` excepted: the two runs' wall times)."""
+
+import numpy as np
+import pytest
+
+from opspace.apps import run as run_app
+from opspace.diagrams.run_metrics import compute_metrics
+from opspace.diagrams.run_stream import StreamingFigures, streams
+from opspace.diagrams.runner import reference_logs
+from opspace.diagrams.scenario import load_scenario
+
+
+def _run(name, text):
+    scenario = load_scenario(name, text)
+    return run_app.run(scenario, "x", None, record=False, progress=False,
+                       plots_on=False)  # fmt: skip
+
+
+def _same_figures(streamed: dict, batch: dict) -> None:
+    assert streamed.keys() == batch.keys()
+    for key, value in batch.items():
+        if key == "real_time_factor":
+            continue
+        got = streamed[key]
+        if isinstance(value, float) and value is not None:
+            assert got == pytest.approx(value, rel=1e-12, abs=1e-15), key
+        else:
+            assert got == value, key
+
+
+#: (scenario, simulated seconds): the plate's force steps on a fixed base;
+#: free motion; an injected fault (the canopy: below).
+SHORT_RUNS = [("force_steps_fixed_base", 1.5), ("free_motion", 1.0),
+              ("fault_off_edge", 1.0)]  # fmt: skip
+
+
+@pytest.mark.parametrize("name, duration", SHORT_RUNS)
+def test_the_streamed_figures_are_the_full_rate_batch_figures(name, duration):
+    """A run with logs every 5th tick (the figures streamed at every tick)
+    against the same run logged at every tick (batch figures): the same
+    figures, on a fifth of the logged samples."""
+    _streamed_against_batch(name, duration)
+
+
+def _streamed_against_batch(name, duration):
+    period = load_scenario(name).task.period
+    full = _run(name, f"{{duration: {duration}, log_period: {period}}}")
+    fifth = _run(name, f"{{duration: {duration}, log_period: {5 * period}}}")
+    assert streams(full.run.scenario)
+    n_full, n_fifth = full.logs["state"].shape[1], fifth.logs["state"].shape[1]
+    assert abs(n_fifth - n_full / 5) <= 2
+    _same_figures(fifth.metrics, full.metrics)
+    # (the decimated logs' own batch figures differ: what the stream adds)
+    batch_fifth, _ = compute_metrics(fifth.run.scenario, fifth.run.station,
+                                     fifth.logs, 1.0, False)  # fmt: skip
+    assert batch_fifth["position_error_max_m"] != full.metrics["position_error_max_m"]
+    return full
+
+
+def test_the_canopy_streamed_in_spans_of_any_length_has_the_batch_figures():
+    """The main job's first 5.5 s (the landing, 2.4 s settled in contact,
+    the coverage job and the base): streamed as above; and its full-rate
+    logs fed in spans of irregular lengths (1 to 700 samples: the det J_arm
+    every tenth sample, the robot's clearance every 0.1 s, the base's steps
+    and the landings across span boundaries) give the batch figures of the
+    whole."""
+    result = _streamed_against_batch("canopy_polishing", 5.5)
+    run = result.run
+    logs = {k: v for k, v in result.logs.items() if not k.endswith("_t")}
+    stream = StreamingFigures(run.scenario, run.station, reference_logs(run.scenario))
+    n = logs["state"].shape[1]
+    rng = np.random.default_rng(3)
+    cuts = np.cumsum(rng.integers(1, 700, size=n))
+    cuts = np.r_[0, cuts[cuts < n], n]
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        stream.feed({name: (data[:, a:b], result.logs[f"{name}_t"][a:b])
+                     for name, data in logs.items()})  # fmt: skip
+    batch = result.metrics
+    torque = {k: batch[k] for k in ("torque_max_Nm", "torque_jump_max_Nm",
+                                    "torque_jump_p99_Nm")}  # fmt: skip
+    streamed = stream.figures(torque, 1.0, batch["partial"], batch["stopped"])
+    _same_figures(streamed, batch)
+    assert batch["canopy_coverage_fraction"] > 0  # (the pad landed)
+
+
+def test_a_stage_whose_figures_need_the_whole_run_keeps_them_batch():
+    """The singularity handler's figures (region exits and what follows
+    them) are from the whole run: with decimated logs no stream is made,
+    and the figures are the decimated logs' (as before the stream)."""
+    scenario = load_scenario("wrist_escape", "{duration: 0.3, log_period: 0.01}")
+    assert not streams(scenario)
+    result = run_app.run(scenario, "x", None, record=False, progress=False,
+                         plots_on=False)  # fmt: skip
+    assert "region_exits" in result.metrics
