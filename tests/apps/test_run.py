@@ -295,8 +295,9 @@ def test_ctrl_c_in_the_middle_of_writing_a_file_removes_it(tmp_path, monkeypatch
 
 def test_decimated_logs_keep_the_figures_and_a_tenth_of_the_samples():
     """log_period: 0.01 keeps every tenth pair of samples, paired as the
-    full-rate logs are (the state sample after the reference's): the same
-    tracking figures, a tenth of the samples."""
+    full-rate logs are (the state sample after the reference's): a tenth of
+    the samples, and the figures of every tick (streamed: the same
+    tracking figures to 1e-12)."""
     from opspace.apps import run as run_app
     from opspace.diagrams.scenario import load_scenario
 
@@ -310,7 +311,7 @@ def test_decimated_logs_keep_the_figures_and_a_tenth_of_the_samples():
     n_full, n_tenth = full.logs["state"].shape[1], tenth.logs["state"].shape[1]
     assert abs(n_tenth - n_full / 10) <= 2
     for key in ("position_error_max_m", "orientation_error_max_rad"):
-        assert tenth.metrics[key] == pytest.approx(full.metrics[key], rel=0.02)
+        assert tenth.metrics[key] == pytest.approx(full.metrics[key], rel=1e-12)
     # the per-tick torque figures are kept from every tick (not per sample)
     for key in ("torque_max_Nm", "torque_jump_max_Nm", "torque_jump_p99_Nm"):
         assert tenth.metrics[key] == pytest.approx(full.metrics[key], abs=1e-12)
