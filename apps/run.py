@@ -30,6 +30,7 @@ from pydrake.geometry import Meshcat
 
 from opspace.diagrams.run_metrics import compute_metrics
 from opspace.diagrams.run_plots import write_plots
+from opspace.diagrams.run_stream import streams
 from opspace.diagrams.runner import RunDiagram, build_run, collect_logs, simulate
 from opspace.diagrams.scenario import (
     ConfigError,
@@ -280,9 +281,11 @@ def main(args: argparse.Namespace) -> int:
     if scenario.duration > LONG_RUN and scenario.log_period == 0.0:
         period = max(AUTO_LOG_PERIOD, scenario.task.period)
         scenario = apply_overrides(scenario, f"log_period: {period!r}", "long run")
+        figures = ("its figures still every tick's" if streams(scenario)
+                   else "its figures from those samples")  # fmt: skip
         print(
             f"note     a {scenario.duration:g} s run logs every {period:g} s "
-            "(log_period; memory), not every tick",
+            f"(log_period; memory), not every tick: {figures}",
             file=sys.stderr if getattr(args, "json", False) else sys.stdout,
         )
     if args.print_scenario:

@@ -9,6 +9,8 @@
 description: "The whole-canopy job on the bubble canopy given as a triangle mesh (OBJ)"
 robot: puma560_xr4000
 duration: 520.0
+# Logged every 10 ms, the figures every tick's (as canopy_polishing).
+log_period: 0.01
 # The tool spun 180° about its own axis (joint 6 at -180°, mid-range of its
 # -446°..86°): on the steep rows the wrist is nearly straight and joints 4
 # and 6 turn against each other by up to 130° along a row; from 0° joint 6

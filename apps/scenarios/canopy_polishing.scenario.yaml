@@ -37,10 +37,12 @@ initial: {q: [0, 0, 90, 0, -25, 139, 0, 45, -180]}
 # kg m2, gain about 1.6) and hands the controller this tick's reading (the
 # thesis-era one-sample latency makes the normal force ring at 25-80 Hz).
 plant: {time_step: 0.002, discrete_contact_approximation: sap}
-# Logged every tick (a run over 600 s would log every 10 ms by default):
-# a contact lost for one 2 ms tick, or the normal force's peak, is then
-# seen by the metrics (about 1 GB of memory for the 690 s; docs/canopy.md).
-log_period: 0.002
+# Logged every 10 ms (the logs, log.npz and the plots); the figures are
+# still every 2 ms tick's (streamed as the run goes, diagrams/run_stream.py):
+# a contact lost for one tick, or the normal force's peak, is seen by the
+# metrics. Logged every tick, the run took 897 MB at 300 s, against 661 MB
+# (docs/canopy.md).
+log_period: 0.01
 # The control period (the controller, the loggers): the task section.
 task: {period: 0.002}
 controller:
