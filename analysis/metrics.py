@@ -1,7 +1,9 @@
 """The figures of a run (``metrics.json``), computed from its logs.
 
 Every function takes plain arrays (time along the last axis, as Drake's
-``VectorLog.data()``), so that the numbers can be recomputed from ``log.npz``.
+``VectorLog.data()``), so that the numbers can be recomputed from ``log.npz``
+(a run logged at every tick; with ``log_period`` the figures are every
+tick's, streamed as the run went, and ``log.npz`` keeps every N-th tick).
 The keys and their meaning are the table of ``DESIGN.md`` (SI units, in the
 key's name); scenario-specific keys are documented in ``docs/metrics.md``.
 """

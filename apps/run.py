@@ -117,11 +117,17 @@ def run(
                   file=bar.stream, flush=True)  # fmt: skip
     started = time.perf_counter()
     logs = collect_logs(diagram, outcome.simulator, outcome.decimator)
-    stream = outcome.decimator.stream if outcome.decimator is not None else None
+    decimator = outcome.decimator
+    stream = decimator.stream if decimator is not None else None
     metrics, data = compute_metrics(
         scenario, diagram.station, logs, outcome.wall_s, outcome.partial,
         outcome.stopped, stream=stream,
     )  # fmt: skip
+    if decimator is not None and decimator.stream_error is not None:
+        metrics.setdefault("warnings", []).append(
+            "the figures are the decimated logs' (log_period), not every tick's: "
+            f"the streamed figures failed ({decimator.stream_error})"
+        )
     series = data.series
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)

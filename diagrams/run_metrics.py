@@ -163,16 +163,18 @@ def derive(run: RunData, start: int = 0) -> tuple[dict, dict, np.ndarray]:
     columns = {
         "t": t.copy(), "norm_p": pose["norm_p"], "norm_o": pose["norm_o"],
         "v_max": np.abs(x[nq:]).max(axis=0), "finite": np.isfinite(x).all(axis=0),
-        "F_desired": F_desired.copy(), "f_true_T": f_true_T, "f_meas_T": f_meas_T,
-        "in_contact": in_contact,
     }  # fmt: skip
+    if 0 in sigma:  # (the force figures': only with axes under force control)
+        columns.update({"F_desired": F_desired.copy(), "f_true_T": f_true_T,
+                        "f_meas_T": f_meas_T, "in_contact": in_contact})  # fmt: skip
     normals = None
     if station.surfaces:
         normals = np.tile(station.surfaces[0].normal_W, (t.size, 1))
     canopy = station.canopy
     if canopy is not None:
         normals = canopy.normals(p_WT)
-        columns["d"] = mx.path_deviations(p_WT, X_desired[:3])
+        if 0 in sigma:
+            columns["d"] = mx.path_deviations(p_WT, X_desired[:3])
     if normals is not None and t.size and 0 in sigma:
         columns["angle"] = mx.tool_normal_angles_deg(R_WT, normals)
         series["normal_angle_deg"] = columns["angle"]
@@ -219,6 +221,20 @@ def compute_metrics(
     """
     run = align(scenario, station, logs)
     t = run.t
+
+    def torque():
+        return mx.torque_figures(
+            logs["tau"], logs.get("tau_jump_per_tick"), logs.get("tau_abs_max")
+        )
+
+    if stream is not None and stream.samples >= 2:  # every tick's figures
+        if t.size >= 2:  # (the series of the decimated logs, for the plots)
+            run.series.update(derive(run)[0])
+            for stage in active_stages(scenario):
+                stage.series(run)
+        else:
+            run.series["t"] = t
+        return stream.figures(torque(), wall, partial, stopped), run
     if t.size < 2:  # stopped before its second control tick: no figures
         run.series["t"] = t
         return {
@@ -231,13 +247,6 @@ def compute_metrics(
         }, run  # fmt: skip
     series, columns, points = derive(run)
     run.series.update(series)
-    torque = mx.torque_figures(
-        logs["tau"], logs.get("tau_jump_per_tick"), logs.get("tau_abs_max")
-    )
-    if stream is not None and stream.samples >= 2:
-        for stage in active_stages(scenario):
-            stage.series(run)
-        return stream.figures(torque, wall, partial, stopped), run
     grid = coverage_grid(station)
     if grid is not None:
         grid.add(points)
@@ -245,7 +254,7 @@ def compute_metrics(
     counts = (float(np.mean(diagnostics.saturated > 0)),
               float(np.mean(diagnostics.safe_mode > 0)))  # fmt: skip
     metrics = reduce_figures(
-        scenario, station, columns, grid, torque, counts,
+        scenario, station, columns, grid, torque(), counts,
         lambda: [stage.metrics(run) for stage in active_stages(scenario)],
     )  # fmt: skip
     return finish(metrics, t[-1], wall, partial, stopped), run

@@ -109,7 +109,10 @@ class StreamingFigures:
         """The run's figures (metrics.json): ``torque`` the per-tick torque
         figures (``runner._Decimator``'s), ``wall`` the simulation's wall
         seconds, ``partial`` and ``stopped`` how it ended."""
-        columns = _joined(self._columns)
+        self._columns = [_joined(self._columns)]
+        columns = self._columns[0]
+        for name, spans in self._stage_columns.items():
+            self._stage_columns[name] = [_joined(spans)]
         summary = RunData(self._scenario, self._station, {}, 0, columns["t"],
                           np.empty((0, self._count)), pose={}, t0=self._t0)  # fmt: skip
         ticks = max(self._ticks, 1)
@@ -123,11 +126,14 @@ class StreamingFigures:
 
 
 def _joined(spans: list[dict]) -> dict:
-    """The spans' columns end to end (along their last axis)."""
+    """The spans' columns end to end (along their last axis), each column's
+    spans let go as it is joined (the peak: the columns once, not twice)."""
     if not spans:
         return {}
-    return {key: np.concatenate([span[key] for span in spans], axis=-1)
-            for key in spans[0]}  # fmt: skip
+    out = {}
+    for key in list(spans[0]):
+        out[key] = np.concatenate([span.pop(key) for span in spans], axis=-1)
+    return out
 
 
 __all__ = ["StreamingFigures", "streams"]

@@ -15,6 +15,10 @@ monitor reporting the simulated time; a Ctrl-C or a run that Drake stops
 
 from __future__ import annotations
 
+import contextlib
+import os
+import signal
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -248,13 +252,15 @@ class _Decimator:
         self._tau_abs_max = 0.0
         #: the figures at every tick (None: a stage's need the whole run)
         self.stream = None
+        self.stream_error = None  # why the stream stopped, if it failed
         if streams(run.scenario):
             self.stream = StreamingFigures(run.scenario, run.station,
                                            self._reference_logs)  # fmt: skip
 
     def maybe_drain(self, context) -> None:
         if context.get_time() >= self._next_drain:
-            self.drain(context)
+            with _signals_held():
+                self.drain(context)
             self._next_drain = context.get_time() + 1.0
 
     def _select(self, name, data, times):
@@ -278,7 +284,11 @@ class _Decimator:
                 chunks[name] = (data.copy(), times.copy())
             log.Clear()
         if self.stream is not None:
-            self.stream.feed(chunks)
+            try:
+                self.stream.feed(chunks)
+            except Exception as error:  # (the figures then the decimated logs')
+                self.stream_error = f"{type(error).__name__}: {error}"
+                self.stream = None
 
     def _per_tick_torque(self, tau) -> None:
         full = tau if self._tau_last is None else np.hstack([self._tau_last, tau])
@@ -289,7 +299,8 @@ class _Decimator:
         self._tau_last = tau[:, -1:].copy()
 
     def logs(self, context) -> dict:
-        self.drain(context)
+        with _signals_held():
+            self.drain(context)
         out = {}
         for name, chunks in self._kept.items():
             out[name] = np.concatenate([c[0] for c in chunks], axis=1)
@@ -299,6 +310,34 @@ class _Decimator:
             out["tau_jump_per_tick"] = np.concatenate(jumps)
             out["tau_abs_max"] = np.array(self._tau_abs_max)
         return out
+
+
+@contextlib.contextmanager
+def _signals_held():
+    """SIGINT and SIGTERM held back while the block runs and handled when it
+    ends, by the handlers they had (in the main thread; elsewhere nothing
+    is held): a Ctrl-C never cuts a drain between two loggers, which would
+    pair the streamed samples wrongly from then on. (Python's handlers, not
+    the thread's signal mask: the process's other threads would take a
+    masked signal.)"""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    held = (signal.SIGINT, signal.SIGTERM)
+    previous = {s: signal.signal(s, lambda n, f: caught.append((n, f))) for s in held}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        if caught:
+            signum, frame = caught[0]
+            handler = previous[signum]
+            if callable(handler):
+                handler(signum, frame)
+            elif handler == signal.SIG_DFL:
+                os.kill(os.getpid(), signum)
 
 
 def collect_logs(run: RunDiagram, simulator: Simulator, decimator=None) -> dict:

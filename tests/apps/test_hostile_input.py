@@ -338,6 +338,12 @@ def test_meshcat_listens_on_loopback_unless_asked(host, local):
 # -- signals ---------------------------------------------------------------
 
 
+def _simulating(progress: str) -> bool:
+    """The run's first progress line (written at its first step) in what it
+    said."""
+    return "t =" in progress
+
+
 def test_sigterm_keeps_what_ran_and_exits_143(tmp_path):
     out = tmp_path / "run"
     process = subprocess.Popen(
@@ -345,9 +351,21 @@ def test_sigterm_keeps_what_ran_and_exits_143(tmp_path):
          "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(8.0)
+    # signalled 3 s after it starts to simulate (its first progress line: on
+    # a loaded machine the imports and the diagram can take longer than a
+    # fixed wait)
+    said: list[str] = []
+    reader = threading.Thread(target=lambda: said.extend(iter(
+        lambda: process.stderr.read(1), "")), daemon=True)  # fmt: skip
+    reader.start()
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline and not _simulating("".join(said)):
+        time.sleep(0.5)
+    time.sleep(3.0)
     process.send_signal(signal.SIGTERM)
-    _, err = process.communicate(timeout=120)
+    process.wait(timeout=120)
+    reader.join(timeout=10)
+    err = "".join(said)
     assert process.returncode == 143, err
     import json
 

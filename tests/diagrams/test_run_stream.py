@@ -2,6 +2,9 @@
 figures of the same run's full-rate logs: every figure to 1e-12
 (``real_time_factor`` excepted: the two runs' wall times)."""
 
+import os
+import signal
+
 import numpy as np
 import pytest
 
@@ -19,12 +22,12 @@ def _run(name, text):
 
 
 def _same_figures(streamed: dict, batch: dict) -> None:
-    assert streamed.keys() == batch.keys()
+    assert list(streamed) == list(batch)  # the same keys, in metrics.json's order
     for key, value in batch.items():
         if key == "real_time_factor":
             continue
         got = streamed[key]
-        if isinstance(value, float) and value is not None:
+        if isinstance(value, float):
             assert got == pytest.approx(value, rel=1e-12, abs=1e-15), key
         else:
             assert got == value, key
@@ -94,3 +97,54 @@ def test_a_stage_whose_figures_need_the_whole_run_keeps_them_batch():
     result = run_app.run(scenario, "x", None, record=False, progress=False,
                          plots_on=False)  # fmt: skip
     assert "region_exits" in result.metrics
+
+
+def test_an_interrupted_run_streams_the_figures_of_what_ran():
+    """A run stopped at 1.234 s (a Ctrl-C from the monitor, as
+    ``simulate`` takes it): the streamed figures of its decimated run are
+    the batch figures of its full-rate run, both partial."""
+    from opspace.diagrams.run_metrics import compute_metrics
+    from opspace.diagrams.runner import build_run, collect_logs, simulate
+
+    def stopped_run(text):
+        run = build_run(load_scenario("force_steps_fixed_base", text))
+
+        def observe(context):
+            if context.get_time() >= 1.234:
+                raise KeyboardInterrupt
+
+        outcome = simulate(run, 2.0, observe=observe)
+        logs = collect_logs(run, outcome.simulator, outcome.decimator)
+        stream = outcome.decimator.stream if outcome.decimator else None
+        return compute_metrics(run.scenario, run.station, logs, outcome.wall_s,
+                               outcome.partial, outcome.stopped, stream)[0]  # fmt: skip
+
+    full = stopped_run("log_period: 0.001")
+    streamed = stopped_run("log_period: 0.004")
+    assert full["partial"] and 1.2 < full["simulated_time_s"] < 1.24
+    _same_figures(streamed, full)
+
+
+def test_a_signal_during_a_drain_arrives_after_it():
+    """The decimator drains its loggers with SIGINT and SIGTERM held: a
+    signal sent in the middle is delivered when the drain is done (a drain
+    cut between two loggers would pair the streamed samples wrongly)."""
+    from opspace.diagrams.runner import _signals_held
+
+    class Delivered(Exception):
+        pass
+
+    def handler(signum, frame):
+        raise Delivered
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    steps = []
+    try:
+        with pytest.raises(Delivered):
+            with _signals_held():
+                os.kill(os.getpid(), signal.SIGTERM)
+                steps.append("after the signal, still in the drain")
+            steps.append("after the drain")  # (not reached: delivered first)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert steps == ["after the signal, still in the drain"]
