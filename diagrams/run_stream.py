@@ -52,6 +52,7 @@ class StreamingFigures:
         self._stage_columns = {stage.name: [] for stage in self._stages}
         self._grid = coverage_grid(station)
         self._count = 0  # the samples paired so far
+        self._spans = 0
         self._before = None  # the last paired sample (t, x)
         self._t0 = None
         self._ticks = self._saturated = self._safe = 0
@@ -97,6 +98,11 @@ class StreamingFigures:
             self._grid.add(points)
         for stage in self._stages:
             self._stage_columns[stage.name].append(stage.columns(run))
+        self._spans += 1
+        if self._spans % BLOCK == 0:  # the last BLOCK spans as one
+            _into_block(self._columns)
+            for spans in self._stage_columns.values():
+                _into_block(spans)
         self._before = {"t": float(t[-1]), "x": run.x[:, -1].copy()}
         self._count += t.size
 
@@ -123,6 +129,19 @@ class StreamingFigures:
                                    summary) for stage in self._stages],
         )  # fmt: skip
         return finish(metrics, columns["t"][-1], wall, partial, stopped)
+
+
+#: Spans joined into one block of columns (a minute of simulated time): a
+#: few large arrays instead of thousands of small ones, which the allocator
+#: could not give back between the per-span temporaries.
+BLOCK = 60
+
+
+def _into_block(spans: list[dict]) -> None:
+    """The last :data:`BLOCK` of ``spans`` joined in place into one (the
+    blocks before them stay)."""
+    if len(spans) >= BLOCK:
+        spans[-BLOCK:] = [_joined(spans[-BLOCK:])]
 
 
 def _joined(spans: list[dict]) -> dict:

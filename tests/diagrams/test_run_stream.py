@@ -62,13 +62,19 @@ def _streamed_against_batch(name, duration):
     return full
 
 
-def test_the_canopy_streamed_in_spans_of_any_length_has_the_batch_figures():
+def test_the_canopy_streamed_in_spans_of_any_length_has_the_batch_figures(
+    monkeypatch,
+):
     """The main job's first 5.5 s (the landing, 2.4 s settled in contact,
     the coverage job and the base): streamed as above; and its full-rate
     logs fed in spans of irregular lengths (1 to 700 samples: the det J_arm
     every tenth sample, the robot's clearance every 0.1 s, the base's steps
     and the landings across span boundaries) give the batch figures of the
-    whole."""
+    whole. (Blocks of 3 spans, so that the spans are joined into blocks on
+    the way as a long run's are.)"""
+    from opspace.diagrams import run_stream
+
+    monkeypatch.setattr(run_stream, "BLOCK", 3)
     result = _streamed_against_batch("canopy_polishing", 5.5)
     run = result.run
     logs = {k: v for k, v in result.logs.items() if not k.endswith("_t")}
