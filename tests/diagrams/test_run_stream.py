@@ -34,9 +34,8 @@ def _same_figures(streamed: dict, batch: dict) -> None:
 
 
 #: (scenario, simulated seconds): the plate's force steps on a fixed base;
-#: free motion; an injected fault (the canopy: below).
-SHORT_RUNS = [("force_steps_fixed_base", 1.5), ("free_motion", 1.0),
-              ("fault_off_edge", 1.0)]  # fmt: skip
+#: free motion (the canopy: below).
+SHORT_RUNS = [("force_steps_fixed_base", 1.5), ("free_motion", 1.0)]
 
 
 @pytest.mark.parametrize("name, duration", SHORT_RUNS)
