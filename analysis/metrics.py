@@ -93,21 +93,65 @@ def per_tick_jumps(tau) -> np.ndarray:
     return np.abs(np.diff(tau, axis=1)).max(axis=0)
 
 
-def torque_figures(tau, per_tick=None, abs_max=None) -> dict:
+def torque_figures(tau, per_tick=None, abs_max=None, jumps=None) -> dict:
     """Largest |τ|, the largest change of τ between two control ticks, and
     the 99th percentile over ticks of a tick's largest change (any joint):
     a smooth arm has both small; one that chatters has a p99 near its max,
     one kicked once a max far above its p99. ``tau`` is sampled every tick;
-    from decimated logs, ``per_tick`` (each tick's largest change) and
-    ``abs_max`` are the figures the run kept from every tick."""
-    if per_tick is None:
-        per_tick = per_tick_jumps(tau) if tau.shape[1] > 1 else np.zeros(1)
+    from decimated logs, ``abs_max`` and either ``per_tick`` (each tick's
+    largest change) or ``jumps`` (their max and p99) are the figures the
+    run kept from every tick."""
     top = float(np.abs(tau).max()) if abs_max is None else float(abs_max)
+    if jumps is None:
+        if per_tick is None:
+            per_tick = per_tick_jumps(tau) if tau.shape[1] > 1 else np.zeros(1)
+        jumps = (per_tick.max(), np.percentile(per_tick, 99))
     return {
         "torque_max_Nm": top,
-        "torque_jump_max_Nm": float(per_tick.max()),
-        "torque_jump_p99_Nm": float(np.percentile(per_tick, 99)),
+        "torque_jump_max_Nm": float(jumps[0]),
+        "torque_jump_p99_Nm": float(jumps[1]),
     }
+
+
+class Largest:
+    """The ``k`` largest of the values added, and how many came: their
+    maximum, and a high percentile of them all as ``np.percentile`` gives
+    it (its linear method), while at most 2k values are held, whatever
+    their number (a run's per-tick figures; :meth:`percentile` needs k over
+    the share of the values above it, plus two)."""
+
+    def __init__(self, k: int):
+        self.k, self.n = int(k), 0
+        self._top = np.empty(0)
+        self._nan = False
+
+    def add(self, values) -> None:
+        values = np.asarray(values, float).ravel()
+        self.n += values.size
+        self._nan = self._nan or bool(np.isnan(values).any())
+        top = np.concatenate([self._top, values[~np.isnan(values)]])
+        if top.size > 2 * self.k:
+            top = np.partition(top, top.size - self.k)[-self.k :]
+        self._top = top
+
+    def max(self) -> float:
+        return np.nan if self._nan else float(self._top.max())
+
+    def percentile(self, q: float) -> float:
+        if self._nan:
+            return np.nan
+        top = np.sort(self._top)
+        quantile = q / 100.0
+        index = (self.n - 1) * quantile  # (numpy's, its linear method)
+        below = int(np.floor(index))
+        gamma = index - below
+        base = self.n - top.size  # the values not held: the smallest
+        if below < base:
+            raise ValueError(f"the {q}th percentile of {self.n} values needs more "
+                             f"than the {top.size} largest held")  # fmt: skip
+        a = top[below - base]
+        b = top[min(below + 1, self.n - 1) - base]
+        return float(b - (b - a) * (1 - gamma) if gamma >= 0.5 else a + (b - a) * gamma)
 
 
 def path_deviations(p_WT, p_desired) -> np.ndarray:

@@ -31,7 +31,14 @@ from pydrake.geometry import Meshcat
 from opspace.diagrams.run_metrics import compute_metrics
 from opspace.diagrams.run_plots import write_plots
 from opspace.diagrams.run_stream import streams
-from opspace.diagrams.runner import RunDiagram, build_run, collect_logs, simulate
+from opspace.diagrams.runner import (
+    LOG_SAMPLES_MAX,
+    RunDiagram,
+    build_run,
+    collect_logs,
+    kept_log_period,
+    simulate,
+)
 from opspace.diagrams.scenario import (
     ConfigError,
     Scenario,
@@ -292,6 +299,19 @@ def main(args: argparse.Namespace) -> int:
         print(
             f"note     a {scenario.duration:g} s run logs every {period:g} s "
             f"(log_period; memory), not every tick: {figures}",
+            file=sys.stderr if getattr(args, "json", False) else sys.stdout,
+        )
+    kept = kept_log_period(scenario, scenario.duration)
+    if kept > scenario.log_period > 0:
+        print(
+            f"note     the logs keep a sample every {kept:g} s, not every "
+            f"{scenario.log_period:g} s (log_period): at most {LOG_SAMPLES_MAX} "
+            "samples (memory); "
+            + (
+                "its figures still every tick's"
+                if streams(scenario)
+                else "its figures from those samples"
+            ),
             file=sys.stderr if getattr(args, "json", False) else sys.stdout,
         )
     if args.print_scenario:

@@ -224,7 +224,10 @@ def compute_metrics(
 
     def torque():
         return mx.torque_figures(
-            logs["tau"], logs.get("tau_jump_per_tick"), logs.get("tau_abs_max")
+            logs["tau"],
+            logs.get("tau_jump_per_tick"),
+            logs.get("tau_abs_max"),
+            jumps=logs.get("tau_jump_figures"),
         )
 
     if stream is not None and stream.samples >= 2:  # every tick's figures
@@ -365,26 +368,26 @@ def reach_bound(plant, frame_name: str) -> tuple[object, float] | None:
 
 
 def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
-                 canopy=None, columns=None) -> list[str]:  # fmt: skip
+                 canopy=None, columns=None, path=None) -> list[str]:  # fmt: skip
     """Questionable runs, said in words: a large share of saturated ticks,
     the safe mode, a reference that leaves the robot's reach (a fixed-base
     robot: the distance from its base body beyond the chain's length), a
     planned path that leaves the canopy's footprint (its x–y where the
     canopy has no surface: with ``surface_following`` the pad is then sent
     over the rim). The path from ``p_desired`` (3 × N, at the times ``t``,
-    over ``canopy``) or from :func:`derive`'s ``columns`` (``t``, ``off``,
-    ``far``)."""
-    if columns is None:
-        columns = _path_columns(scenario, plant, p_desired, t, canopy)
+    over ``canopy``), from :func:`derive`'s ``columns`` (``t``, ``off``,
+    ``far``) or from their :func:`path_summary` ``path``."""
+    if path is None:
+        if columns is None:
+            columns = _path_columns(scenario, plant, p_desired, t, canopy)
+        path = path_summary(columns)
+    off_t, off_fraction, farthest = path
     warnings = []
-    if "off" in columns:
-        off = columns["off"]
-        if off.any():
-            warnings.append(
-                f"the planned path leaves the canopy's footprint (x, y) from t = "
-                f"{columns['t'][np.argmax(off)]:.2f} s, in {100 * off.mean():.1f} % "
-                "of the samples"
-            )
+    if off_t is not None:
+        warnings.append(
+            f"the planned path leaves the canopy's footprint (x, y) from t = "
+            f"{off_t:.2f} s, in {100 * off_fraction:.1f} % of the samples"
+        )
     planned = metrics.get("base_planned_clearance_min_m")
     if planned is not None and planned < 0:
         warnings.append(
@@ -415,16 +418,28 @@ def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
             f"the controller was in safe mode (non-finite inputs) in "
             f"{100 * safe:.2f} % of the control ticks"
         )
-    far = columns.get("far")
-    if far is not None and np.isfinite(far).any():
+    if farthest is not None:
         base, reach = reach_bound(plant, scenario.task.operational_frame)
-        farthest = float(far[np.isfinite(far)].max())
         if farthest > reach:
             warnings.append(
                 f"the reference leaves the robot's reach: {farthest:.3f} m from "
                 f"{base.name()}, the arm reaches at most {reach:.3f} m"
             )
     return warnings
+
+
+def path_summary(columns) -> tuple:
+    """(the first time the planned path is off the canopy's footprint, the
+    share of the samples it is, its farthest point from the base [m]) of
+    :func:`derive`'s path columns (None where they say nothing)."""
+    off, far = columns.get("off"), columns.get("far")
+    off_t, off_fraction = None, 0.0
+    if off is not None and off.any():
+        off_t, off_fraction = float(columns["t"][np.argmax(off)]), float(off.mean())
+    farthest = None
+    if far is not None and np.isfinite(far).any():
+        farthest = float(far[np.isfinite(far)].max())
+    return off_t, off_fraction, farthest
 
 
 def _path_columns(scenario, plant, p_desired, t, canopy) -> dict:

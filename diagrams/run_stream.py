@@ -9,10 +9,13 @@ sample k, :mod:`opspace.diagrams.run_data`), derives each span's
 per-sample columns with the batch code (``run_metrics.derive``, the stages'
 ``columns``) and keeps only those: a few numbers a sample instead of the
 logs and every series derived from them, and the canopy's coverage grid.
-At the end the figures are reduced from the columns end to end by the batch
-reduction (``run_metrics.reduce_figures``), so that they are those of the
-whole run's full-rate logs (tests/diagrams/test_run_stream.py holds the two
-to 1e-12). A stage whose figures need the whole run at once
+Every simulated minute (:data:`BLOCK` spans) it folds the columns' final
+samples into running accumulators (:class:`~opspace.diagrams.run_fold.
+FoldedFigures`, each stage's ``Stage.fold``), so that what the figures keep
+does not grow with the run; at the end it folds the rest and reduces the
+accumulators: the figures the batch reduction gives of the whole run's
+full-rate logs (tests/diagrams/test_run_stream.py and test_run_fold.py hold
+the two to 1e-12). A stage whose figures need the whole run at once
 (``Stage.streams`` false) keeps the figures batch, from the decimated logs.
 """
 
@@ -21,7 +24,8 @@ from __future__ import annotations
 import numpy as np
 
 from opspace.diagrams.run_data import RunData
-from opspace.diagrams.run_metrics import coverage_grid, derive, finish, reduce_figures
+from opspace.diagrams.run_fold import FoldedFigures
+from opspace.diagrams.run_metrics import coverage_grid, derive, finish
 from opspace.diagrams.stages import active_stages
 from opspace.systems.controller_diagnostics import Diagnostics
 
@@ -51,6 +55,7 @@ class StreamingFigures:
         self._columns: list[dict] = []
         self._stage_columns = {stage.name: [] for stage in self._stages}
         self._grid = coverage_grid(station)
+        self._fold = FoldedFigures(scenario, station)
         self._count = 0  # the samples paired so far
         self._spans = 0
         self._before = None  # the last paired sample (t, x)
@@ -99,10 +104,8 @@ class StreamingFigures:
         for stage in self._stages:
             self._stage_columns[stage.name].append(stage.columns(run))
         self._spans += 1
-        if self._spans % BLOCK == 0:  # the last BLOCK spans as one
-            _into_block(self._columns)
-            for spans in self._stage_columns.values():
-                _into_block(spans)
+        if self._spans % BLOCK == 0:  # the final samples folded
+            self._fold_columns(final=False)
         self._before = {"t": float(t[-1]), "x": run.x[:, -1].copy()}
         self._count += t.size
 
@@ -115,33 +118,32 @@ class StreamingFigures:
         """The run's figures (metrics.json): ``torque`` the per-tick torque
         figures (``runner._Decimator``'s), ``wall`` the simulation's wall
         seconds, ``partial`` and ``stopped`` how it ended."""
-        self._columns = [_joined(self._columns)]
-        columns = self._columns[0]
-        for name, spans in self._stage_columns.items():
-            self._stage_columns[name] = [_joined(spans)]
-        summary = RunData(self._scenario, self._station, {}, 0, columns["t"],
-                          np.empty((0, self._count)), pose={}, t0=self._t0)  # fmt: skip
+        self._fold_columns(final=True)
+        t_end = np.array([self._fold.t_end])
+        summary = RunData(self._scenario, self._station, {}, 0, t_end,
+                          np.empty((0, 1)), pose={}, t0=self._t0)  # fmt: skip
         ticks = max(self._ticks, 1)
-        metrics = reduce_figures(
-            self._scenario, self._station, columns, self._grid, torque,
-            (self._saturated / ticks, self._safe / ticks),
-            lambda: [stage.figures(_joined(self._stage_columns[stage.name]),
-                                   summary) for stage in self._stages],
+        metrics = self._fold.figures(
+            self._grid, torque, (self._saturated / ticks, self._safe / ticks),
+            lambda: [stage.figures(self._stage_columns[stage.name][0], summary)
+                     for stage in self._stages],
+            self._columns[0],
         )  # fmt: skip
-        return finish(metrics, columns["t"][-1], wall, partial, stopped)
+        return finish(metrics, t_end[0], wall, partial, stopped)
+
+    def _fold_columns(self, final: bool) -> None:
+        """The spans so far joined and folded (:class:`FoldedFigures`): the
+        samples not yet final kept; each stage's columns folded
+        (``Stage.fold``)."""
+        self._columns = [self._fold.fold(_joined(self._columns), final=final)]
+        for stage in self._stages:
+            spans = self._stage_columns[stage.name]
+            self._stage_columns[stage.name] = [stage.fold(_joined(spans))]
 
 
-#: Spans joined into one block of columns (a minute of simulated time): a
-#: few large arrays instead of thousands of small ones, which the allocator
-#: could not give back between the per-span temporaries.
+#: Spans folded at a time (a minute of simulated time): the columns a
+#: fold leaves and the spans since are all a run's figures keep.
 BLOCK = 60
-
-
-def _into_block(spans: list[dict]) -> None:
-    """The last :data:`BLOCK` of ``spans`` joined in place into one (the
-    blocks before them stay)."""
-    if len(spans) >= BLOCK:
-        spans[-BLOCK:] = [_joined(spans[-BLOCK:])]
 
 
 def _joined(spans: list[dict]) -> dict:

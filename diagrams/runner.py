@@ -16,6 +16,7 @@ monitor reporting the simulated time; a Ctrl-C or a run that Drake stops
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import signal
 import threading
@@ -30,7 +31,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput
 
-from opspace.analysis.metrics import per_tick_jumps
+from opspace.analysis.metrics import Largest, per_tick_jumps
 from opspace.diagrams.controller_stack import ControllerStack, make_controller_stack
 from opspace.diagrams.run_stream import StreamingFigures, streams
 from opspace.diagrams.scenario import Scenario
@@ -181,7 +182,7 @@ def simulate(
     run.diagram.SetRandomContext(context, RandomGenerator(seed))
     run.station.set_initial_state(context)
     run.stack.set_initial_state(context)
-    decimator = _Decimator(run) if run.decimation > 1 else None
+    decimator = _Decimator(run, duration) if run.decimation > 1 else None
     if progress is not None or decimator is not None or observe is not None:
 
         def monitor(root_context):
@@ -231,24 +232,55 @@ def reference_logs(scenario) -> tuple[str, ...]:
     return tuple(names)
 
 
+#: The most samples a decimated run's logs keep (for its plots and log.npz):
+#: a longer run's ``log_period`` is multiplied as needed (its figures are
+#: every tick's regardless, streamed), so that its logs do not grow with it.
+LOG_SAMPLES_MAX = 50_000
+
+
+def log_decimation(decimation: int, period: float, duration: float) -> int:
+    """The control ticks between two kept samples of a run logged every
+    ``decimation`` ticks (``log_period``) for ``duration`` s: ``decimation``,
+    times the least whole factor that keeps the samples to
+    :data:`LOG_SAMPLES_MAX` (1: the logs are every tick's, kept whole)."""
+    if decimation <= 1:
+        return 1
+    samples = duration / (decimation * period)
+    return decimation * max(1, math.ceil(samples / LOG_SAMPLES_MAX - 1e-9))
+
+
+def kept_log_period(scenario, duration: float) -> float:
+    """The period of the samples a run of ``scenario`` for ``duration`` s
+    keeps in its logs (0: every tick's)."""
+    period = scenario.task.period
+    asked = int(round(scenario.log_period / period)) if scenario.log_period else 1
+    n = log_decimation(asked, period, duration)
+    return 0.0 if n <= 1 else n * period
+
+
 class _Decimator:
     """Keeps every N-th pair of samples of the loggers (``log_period`` = N
     control periods), draining the loggers every second of simulated time so
     that the full-rate samples never pile up: state-derived sample jN + 1
     with reference sample jN, the pairing compute_metrics expects. The
     per-tick torque figures are taken from every tick before it decimates
-    (``tau_jump_per_tick``: each tick's largest change of τ, any joint, one
-    number a tick; ``tau_abs_max``), so that they stay per tick."""
+    (``tau_jump_figures``: the max and p99 over the ticks of a tick's
+    largest change of τ, any joint, from the ticks' largest changes;
+    ``tau_abs_max``), so that they stay per tick. A run longer than
+    :data:`LOG_SAMPLES_MAX` samples keeps fewer (:func:`log_decimation`)."""
 
-    def __init__(self, run):
+    def __init__(self, run, duration: float):
         self._run = run
-        self._n = run.decimation
+        self._n = log_decimation(run.decimation, run.scenario.task.period, duration)
         self._kept = {name: [] for name in run.loggers}
         self._seen = dict.fromkeys(run.loggers, 0)  # samples drained so far
         self._next_drain = 1.0
         self._reference_logs = reference_logs(run.scenario)
         self._tau_last = None  # the last tick's τ of the previous drain
-        self._tau_jumps: list[np.ndarray] = []
+        # (each tick's largest change of τ: the ticks' largest, enough for
+        # the p99 of the run's at most duration / period + 2 ticks)
+        ticks = duration / run.scenario.task.period + 2
+        self._tau_jumps = Largest(math.ceil(0.01 * ticks) + 3)
         self._tau_abs_max = 0.0
         #: the figures at every tick (None: a stage's need the whole run)
         self.stream = None
@@ -293,7 +325,7 @@ class _Decimator:
     def _per_tick_torque(self, tau) -> None:
         full = tau if self._tau_last is None else np.hstack([self._tau_last, tau])
         if full.shape[1] > 1:
-            self._tau_jumps.append(per_tick_jumps(full))
+            self._tau_jumps.add(per_tick_jumps(full))
         # (np.maximum: a NaN torque stays NaN, as in the full-rate figure)
         self._tau_abs_max = float(np.maximum(self._tau_abs_max, np.abs(tau).max()))
         self._tau_last = tau[:, -1:].copy()
@@ -306,8 +338,10 @@ class _Decimator:
             out[name] = np.concatenate([c[0] for c in chunks], axis=1)
             out[f"{name}_t"] = np.concatenate([c[1] for c in chunks])
         if "tau" in self._kept:
-            jumps = self._tau_jumps or [np.zeros(1)]
-            out["tau_jump_per_tick"] = np.concatenate(jumps)
+            jumps = self._tau_jumps
+            if jumps.n == 0:
+                jumps.add(np.zeros(1))
+            out["tau_jump_figures"] = np.array([jumps.max(), jumps.percentile(99)])
             out["tau_abs_max"] = np.array(self._tau_abs_max)
         return out
 

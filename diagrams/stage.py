@@ -28,6 +28,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 if TYPE_CHECKING:
     from pathlib import Path
 
@@ -202,6 +204,19 @@ class Stage:
         along the samples, which the spans' give end to end."""
         del run
         return {}
+
+    #: How :meth:`figures` reduces each of its columns (``np.max``,
+    #: ``np.sum``, ...): a streamed run's columns are folded to one value
+    #: each as they come (:meth:`fold`), so that they do not grow with it.
+    folds: dict = {}
+
+    def fold(self, columns: dict) -> dict:
+        """``columns`` (its own, of some spans of a run) folded: each in
+        :attr:`folds` to its reduction (one value, which :meth:`figures`
+        reduces with the next spans' as the samples it stands for); the
+        others as they are."""
+        return {k: np.atleast_1d(self.folds[k](v)) if k in self.folds and v.size
+                else v for k, v in columns.items()}  # fmt: skip
 
     def figures(self, columns: dict, run: RunData) -> dict:
         """Its figures from :meth:`columns` (the whole run's, or its spans'

@@ -132,6 +132,8 @@ class BaseStage(Stage):
         return {"step": np.linalg.norm(np.diff(xy, axis=1), axis=0),
                 "velocity_error": np.linalg.norm(error, axis=0)}  # fmt: skip
 
+    folds = {"step": np.sum, "velocity_error": np.max}
+
     def figures(self, columns, run) -> dict:
         return {
             "base_travel_m": float(np.sum(columns["step"])),

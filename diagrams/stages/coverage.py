@@ -219,7 +219,16 @@ class CoverageStage(Stage):
             run.station, run.scenario.environment.canopy.name, run.t, run.x,
             t0=run.t0, before=before,
         )  # fmt: skip
-        return {"jig": jig, "outline": outline, "robot": robot}
+        return {
+            "jig": jig,
+            "outline": outline,
+            "robot": robot,
+            "touching": (jig < 0) | (outline < 0),
+            "robot_touching": robot < 0,
+        }
+
+    folds = {"jig": np.min, "outline": np.min, "robot": np.min, "touching": np.sum,
+             "robot_touching": np.sum}  # fmt: skip
 
     def figures(self, columns, run) -> dict:
         jig, outline, robot = columns["jig"], columns["outline"], columns["robot"]
@@ -232,8 +241,8 @@ class CoverageStage(Stage):
             "base_canopy_clearance_min_m": float(outline.min()),
             "robot_canopy_clearance_min_m": float(robot.min()),
             "base_planned_clearance_min_m": float(planned_clearance),
-            "base_collision_samples": int(np.sum((jig < 0) | (outline < 0))),
-            "robot_canopy_collision_samples": int(np.sum(robot < 0)),
+            "base_collision_samples": int(np.sum(columns["touching"])),
+            "robot_canopy_collision_samples": int(np.sum(columns["robot_touching"])),
             "coverage_job_planned_time_s": job.end_time,
             "coverage_job_done_fraction": job.progress(float(run.t[-1])),
             "coverage_rows": len(job.rows_near) + len(job.rows_far),

@@ -2,8 +2,9 @@
 and the 99th percentile of a tick's largest change."""
 
 import numpy as np
+import pytest
 
-from opspace.analysis.metrics import torque_figures
+from opspace.analysis.metrics import Largest, torque_figures
 
 
 def test_a_single_kick_shows_in_the_max_and_chatter_in_the_p99():
@@ -27,3 +28,30 @@ def test_a_single_kick_shows_in_the_max_and_chatter_in_the_p99():
     # the per-tick figure is the largest joint's change, checked directly
     per_tick = np.abs(np.diff(chatter, axis=1)).max(axis=0)
     assert c["torque_jump_p99_Nm"] == np.percentile(per_tick, 99)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 99, 100, 101, 257, 1000, 4321, 20000])
+def test_the_largest_values_give_numpy_s_percentile_and_max(n):
+    """Largest(k) fed the values in pieces: the max and the 99th percentile
+    of them all as np.percentile gives them, holding at most 2k (k the 1 %
+    of the values, plus 3, as the runner's); ties and a NaN as numpy."""
+    rng = np.random.default_rng(n)
+    values = rng.exponential(size=n)
+    values[rng.random(n) < 0.2] = 0.5  # ties
+    k = int(np.ceil(0.01 * n)) + 3
+    largest = Largest(k)
+    for piece in np.array_split(values, max(1, n // 97)):
+        largest.add(piece)
+        assert largest._top.size <= 2 * k
+    assert largest.n == n
+    assert largest.max() == values.max()
+    assert largest.percentile(99) == np.percentile(values, 99)  # (exactly)
+    largest.add([np.nan])
+    assert np.isnan(largest.max()) and np.isnan(largest.percentile(99))
+
+
+def test_too_few_largest_values_for_a_percentile_say_so():
+    largest = Largest(2)
+    largest.add(np.arange(1000.0))
+    with pytest.raises(ValueError, match="needs more than the 2 largest held"):
+        largest.percentile(99)

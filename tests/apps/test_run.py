@@ -315,7 +315,9 @@ def test_decimated_logs_keep_the_figures_and_a_tenth_of_the_samples():
     # the per-tick torque figures are kept from every tick (not per sample)
     for key in ("torque_max_Nm", "torque_jump_max_Nm", "torque_jump_p99_Nm"):
         assert tenth.metrics[key] == pytest.approx(full.metrics[key], abs=1e-12)
-    assert tenth.logs["tau_jump_per_tick"].size == n_full - 1
+    # (kept as the figures of every tick's: not one number a tick)
+    assert "tau_jump_per_tick" not in tenth.logs
+    assert tenth.logs["tau_jump_figures"].shape == (2,)
     # (from the tenth's own samples the jumps would be some ten ticks' worth)
     sampled = np.abs(np.diff(tenth.logs["tau"], axis=1)).max(axis=0)
     assert np.percentile(sampled, 99) > 2 * full.metrics["torque_jump_p99_Nm"]

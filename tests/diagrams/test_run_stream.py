@@ -153,3 +153,32 @@ def test_a_signal_during_a_drain_arrives_after_it():
     finally:
         signal.signal(signal.SIGTERM, previous)
     assert steps == ["after the signal, still in the drain"]
+
+
+def test_a_long_run_keeps_at_most_the_log_budget_and_says_so(monkeypatch, capsys):
+    """The logs keep at most LOG_SAMPLES_MAX samples: a longer run's
+    log_period multiplied by the least whole factor that fits (its figures
+    streamed, every tick's); `opspace run` says so before it runs."""
+    from opspace.apps import run as run_app
+    from opspace.diagrams import runner
+
+    assert runner.log_decimation(10, 0.001, 500.0) == 10  # 50 000: fits
+    assert runner.log_decimation(10, 0.001, 500.01) == 20
+    assert runner.log_decimation(10, 0.001, 3600.0) == 80  # 45 000 samples
+    assert runner.log_decimation(1, 0.001, 3600.0) == 1  # every tick's: whole
+    monkeypatch.setattr(runner, "LOG_SAMPLES_MAX", 40)
+    monkeypatch.setattr(run_app, "LOG_SAMPLES_MAX", 40)
+    scenario = load_scenario("free_motion", "{duration: 1.0, log_period: 0.005}")
+    assert runner.kept_log_period(scenario, 1.0) == pytest.approx(0.025)
+    result = run_app.run(scenario, "x", None, record=False, progress=False,
+                         plots_on=False)  # fmt: skip
+    assert 38 <= result.logs["state"].shape[1] <= 40
+    full = _run("free_motion", "{duration: 1.0, log_period: 0.001}")
+    _same_figures(result.metrics, full.metrics)
+    from opspace.apps.cli import main
+
+    assert main(["run", "free_motion", "--duration", "1.0", "--scenario_text",
+                 "log_period: 0.005", "--print-scenario"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "the logs keep a sample every 0.025 s, not every 0.005 s" in out
+    assert "its figures still every tick's" in out
