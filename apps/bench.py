@@ -319,6 +319,7 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
         log = {k: data[k] for k in data.files}
     report = {"scenario": "canopy_strip (sweep in place)",
               "simulated_s": duration, "log_period_s": log_period,
+              "kept_log_period_s": float(np.median(np.diff(log["state_t"]))),
               "out": str(folder), "peak_rss_MB": peak_kb / 1024.0,
               "wall_s": wall,
               "real_time_factor": metrics["real_time_factor"],
@@ -388,8 +389,10 @@ def format_report(report: dict) -> str:
     for e in report.get("long_runs", []):
         a, b = e["first_minute"], e["last_minute"]
         lines.append(
-            f"long run: {e['scenario']} {e['simulated_s']:g} s (logs every "
-            f"{e['log_period_s']:g} s): {e['wall_s']:.0f} s wall, peak RSS "
+            f"long run: {e['scenario']} {e['simulated_s']:g} s (log_period "
+            f"{e['log_period_s']:g} s, the logs keep every "
+            f"{e['kept_log_period_s']:g} s; the figures every tick's): "
+            f"{e['wall_s']:.0f} s wall, peak RSS "
             f"{e['peak_rss_MB']:.0f} MB, real-time factor "
             f"{e['real_time_factor']:.2f}, NaN: {e['any_nan']}, contact lost: "
             f"{e['contact_lost']}"

@@ -167,15 +167,14 @@ def derive(run: RunData, start: int = 0) -> tuple[dict, dict, np.ndarray]:
     if 0 in sigma:  # (the force figures': only with axes under force control)
         columns.update({"F_desired": F_desired.copy(), "f_true_T": f_true_T,
                         "f_meas_T": f_meas_T, "in_contact": in_contact})  # fmt: skip
-    normals = None
-    if station.surfaces:
-        normals = np.tile(station.surfaces[0].normal_W, (t.size, 1))
+    normals = None  # (the surface's, for the force figures only)
     canopy = station.canopy
-    if canopy is not None:
+    if 0 in sigma and station.surfaces:
+        normals = np.tile(station.surfaces[0].normal_W, (t.size, 1))
+    if 0 in sigma and canopy is not None:
         normals = canopy.normals(p_WT)
-        if 0 in sigma:
-            columns["d"] = mx.path_deviations(p_WT, X_desired[:3])
-    if normals is not None and t.size and 0 in sigma:
+        columns["d"] = mx.path_deviations(p_WT, X_desired[:3])
+    if normals is not None and t.size:
         columns["angle"] = mx.tool_normal_angles_deg(R_WT, normals)
         series["normal_angle_deg"] = columns["angle"]
         series["in_contact"] = in_contact
