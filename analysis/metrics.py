@@ -146,9 +146,10 @@ class Largest:
         below = int(np.floor(index))
         gamma = index - below
         base = self.n - top.size  # the values not held: the smallest
-        if below < base:
+        # (of those held, only the k largest are surely the k largest of all)
+        if self.n - below > self.k:
             raise ValueError(f"the {q}th percentile of {self.n} values needs more "
-                             f"than the {top.size} largest held")  # fmt: skip
+                             f"than the {self.k} largest kept")  # fmt: skip
         a = top[below - base]
         b = top[min(below + 1, self.n - 1) - base]
         return float(b - (b - a) * (1 - gamma) if gamma >= 0.5 else a + (b - a) * gamma)

@@ -14,8 +14,9 @@ the pressing run open at the fold: whether and when it landed). One mask is
 not causal: ``planned_pressing`` takes back the samples of a planned
 lift-off's ramp down once the reference reaches zero, so a sample is final
 only once the reference has stopped falling after it: a fold keeps the
-samples from the last one where no pressing row fell (the ramp down under
-way, a second or so, stays; everything before the first contact is final).
+samples from the last one into which no pressing row fell (the ramp down
+under way, a second or so, stays; a reference that falls for long, or is
+NaN, keeps its samples until it stops).
 """
 
 from __future__ import annotations
@@ -145,23 +146,27 @@ class FoldedFigures:
         return {k: v[..., m:].copy() for k, v in columns.items()}
 
     def _final_count(self, columns) -> int:
-        """How many of the samples are final: all before the first contact;
-        after it, those before the last sample where no pressing row fell
-        (a planned lift-off's walk-back cannot reach them)."""
+        """How many of the samples are final: those before the last sample
+        where none of the pressing rows fell (``planned_pressing``'s
+        walk-back from a later ramp down to zero stops there, and the next
+        window's own walk-back cannot take back its first sample). Before
+        the first contact too: the first contact's sample itself can be
+        taken back (an approach run that then missed its landing)."""
         n = columns["t"].size
-        if not self._force or self._first is None:
+        if not self._force:
             return n
-        F = columns["F_desired"]
         rows = sorted(
             set(self._press.rows) | set(self._press2.rows if self._canopy else ())
         )
-        m = n - 1
-        for r in rows:
-            row = F[r] if self._F_prev is None else np.r_[self._F_prev[r], F[r]]
-            shift = 0 if self._F_prev is None else 1
-            rising = np.flatnonzero(row[:-1] <= row[1:]) + 1 - shift  # window index
-            m = min(m, int(rising[-1]) if rising.size else 0)
-        return max(m, 0)
+        if not rows:
+            return n - 1
+        F = columns["F_desired"][rows]
+        shift = 0
+        if self._F_prev is not None:
+            F, shift = np.hstack([self._F_prev[rows, None], F]), 1
+        held = np.all(F[:, :-1] <= F[:, 1:], axis=0)  # no row fell into it
+        cuts = np.flatnonzero(held) + 1 - shift  # (window indices)
+        return int(cuts[-1]) if cuts.size else 0
 
     def _fold_plain(self, c, m) -> None:
         a = self._a

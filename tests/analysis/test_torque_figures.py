@@ -53,5 +53,19 @@ def test_the_largest_values_give_numpy_s_percentile_and_max(n):
 def test_too_few_largest_values_for_a_percentile_say_so():
     largest = Largest(2)
     largest.add(np.arange(1000.0))
-    with pytest.raises(ValueError, match="needs more than the 2 largest held"):
+    with pytest.raises(ValueError, match="needs more than the 2 largest kept"):
+        largest.percentile(99)
+
+
+def test_a_percentile_beyond_the_k_largest_is_refused_not_guessed():
+    """(Found by an independent review.) Largest(1) holds up to two values,
+    of which only the largest is surely among the largest of all: a
+    percentile that needs the second is refused, not read off a value kept
+    by chance."""
+    values = np.array([0.5, 0.6, 0.7, 0.8, 0.9, 0.1, 0.1, 0.1, 0.1, 0.1])
+    largest = Largest(1)
+    largest.add(values[:5])
+    for value in values[5:]:
+        largest.add([value])
+    with pytest.raises(ValueError, match="needs more than the 1 largest kept"):
         largest.percentile(99)

@@ -177,3 +177,72 @@ def test_the_dropout_alone_loses_contact_and_the_walk_back_counts(stations):
             kept = fold.fold(_joined(kept, _piece(columns, a, a + 777)))
         kept = fold.fold(kept, final=True)
         _same(fold.figures(None, TORQUE, (0.0, 0.0), lambda: [], kept), batch)
+
+
+def _fold_once(scenario, station, columns, at, grid=None):
+    """The figures of ``columns`` folded once after sample ``at``, then the
+    rest."""
+    fold = FoldedFigures(scenario, station)
+    kept = fold.fold(_piece(columns, 0, at))
+    kept = fold.fold(_joined(kept, _piece(columns, at, columns["t"].size)), True)
+    return fold.figures(grid, TORQUE, (0.0, 0.0), lambda: [], kept)
+
+
+def _made(scenario, t, F, f):
+    n = t.size
+    columns = {"t": t, "norm_p": np.full(n, 1e-3), "norm_o": np.full(n, 1e-2),
+               "v_max": np.ones(n), "finite": np.ones(n, bool), "F_desired": F,
+               "f_true_T": f, "f_meas_T": f,
+               "in_contact": np.linalg.norm(f[:3], axis=0)
+               > scenario.metrics.contact_threshold, "angle": np.ones(n),
+               "det_J_arm": np.ones(n)}  # fmt: skip
+    if scenario.base is None:
+        columns["far"] = np.full(n, 0.5)
+    else:
+        columns["d"], columns["off"] = np.full(n, 1e-3), np.zeros(n, bool)
+    return columns
+
+
+@pytest.mark.parametrize("name", ["force_steps_fixed_base", "canopy_polishing"])
+def test_a_fold_just_before_the_first_contact_on_a_falling_reference(stations, name):
+    """(Found by an independent review.) The approach folded, the first
+    contact the next piece's first sample, the reference falling into it
+    and on to zero: the walk-back takes the first contact out of pressing,
+    so the approach ended without a landing (contact lost), as the batch
+    says."""
+    scenario, station = stations[name]
+    Fz = np.r_[10.0, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0, np.full(40, 8.0)]
+    on = np.r_[np.zeros(5, bool), np.ones(3, bool), np.zeros(3, bool),
+               np.ones(40, bool)]  # fmt: skip
+    t = 0.1 * np.arange(1, Fz.size + 1)
+    F, f = np.zeros((6, t.size)), np.zeros((6, t.size))
+    F[2], f[2] = Fz, np.where(on, Fz + 0.1, 0.0)
+    columns = _made(scenario, t, F, f)
+    grid = coverage_grid(station)
+    batch = _batch(scenario, station, columns, grid)
+    assert batch["contact_lost"] is True
+    _same(_fold_once(scenario, station, columns, 5, grid), batch)
+
+
+def test_two_force_rows_fold_where_neither_falls(stations):
+    """(Found by an independent review.) Two force rows: a fold where one
+    row is level and the other still ramping down to zero would keep a
+    sample the walk-back takes out (a one-sample pressing run without
+    contact: contact lost, where the batch says not)."""
+    base, station = stations["force_steps_fixed_base"]
+    from opspace.diagrams.scenario import apply_overrides
+
+    scenario = apply_overrides(base, "controller: {motion_axes: [1, 0, 0, 1, 1, 1]}",
+                               "test")  # fmt: skip
+    Fy = np.r_[np.zeros(16), -1.0, -2, -3, -4, np.full(10, -4.0)]
+    Fz = np.r_[np.full(10, 8.0), 7, 6, 5, 4, 3, 2, 1, 0, 0, 0, np.full(10, 8.0)]
+    on = np.r_[np.ones(10, bool), np.zeros(12, bool), np.ones(8, bool)]
+    t = 0.1 * np.arange(1, Fz.size + 1)
+    F, f = np.zeros((6, t.size)), np.zeros((6, t.size))
+    F[1], F[2] = Fy, Fz
+    f[1], f[2] = np.where(on, Fy, 0.0), np.where(on, Fz, 0.0)
+    columns = _made(scenario, t, F, f)
+    batch = _batch(scenario, station, columns, None)
+    assert batch["contact_lost"] is False
+    for at in range(1, t.size):
+        _same(_fold_once(scenario, station, columns, at), batch)
