@@ -334,9 +334,10 @@ class _Decimator:
         with _signals_held():
             self.drain(context)
         out = {}
-        for name, chunks in self._kept.items():
+        for name, chunks in self._kept.items():  # (the chunks let go, joined)
             out[name] = np.concatenate([c[0] for c in chunks], axis=1)
             out[f"{name}_t"] = np.concatenate([c[1] for c in chunks])
+            chunks[:] = [(out[name], out[f"{name}_t"])]
         if "tau" in self._kept:
             jumps = self._tau_jumps
             if jumps.n == 0:
