@@ -277,6 +277,14 @@ LONG_RUN = 600.0
 AUTO_LOG_PERIOD = 0.01
 
 
+def _figures_kept(scenario) -> str:
+    """What a run whose logs keep fewer samples than its ticks does with its
+    figures (the notes of :func:`main`)."""
+    if streams(scenario):
+        return "its figures still every tick's"
+    return "its figures from those samples"
+
+
 def main(args: argparse.Namespace) -> int:
     if args.scenario_text is not None and not args.scenario_text.strip():
         raise ConfigError("--scenario_text is empty (give YAML fields or leave it out)")
@@ -294,11 +302,9 @@ def main(args: argparse.Namespace) -> int:
     if scenario.duration > LONG_RUN and scenario.log_period == 0.0:
         period = max(AUTO_LOG_PERIOD, scenario.task.period)
         scenario = apply_overrides(scenario, f"log_period: {period!r}", "long run")
-        figures = ("its figures still every tick's" if streams(scenario)
-                   else "its figures from those samples")  # fmt: skip
         print(
             f"note     a {scenario.duration:g} s run logs every {period:g} s "
-            f"(log_period; memory), not every tick: {figures}",
+            f"(log_period; memory), not every tick: {_figures_kept(scenario)}",
             file=sys.stderr if getattr(args, "json", False) else sys.stdout,
         )
     kept = kept_log_period(scenario, scenario.duration)
@@ -306,12 +312,7 @@ def main(args: argparse.Namespace) -> int:
         print(
             f"note     the logs keep a sample every {kept:g} s, not every "
             f"{scenario.log_period:g} s (log_period): at most {LOG_SAMPLES_MAX} "
-            "samples (memory); "
-            + (
-                "its figures still every tick's"
-                if streams(scenario)
-                else "its figures from those samples"
-            ),
+            f"samples (memory); {_figures_kept(scenario)}",
             file=sys.stderr if getattr(args, "json", False) else sys.stdout,
         )
     if args.print_scenario:

@@ -73,43 +73,14 @@ class FoldedFigures:
         self._canopy = station.canopy is not None
         self.n = 0  # samples folded
         self.t_end = None
-        a = {
-            k: None
-            for k in (
-                "p_max",
-                "o_max",
-                "v_max",
-                "det_min",
-                "far_max",
-                "off_t",
-                "err_max",
-                "meas_max",
-                "err2_max",
-                "d_max",
-                "angle_max",
-                "angle_settled_max",
-                "over",
-                "last_out",
-            )
-        }
-        a.update(
-            n_valid=0,
-            p_sq=0.0,
-            finite=True,
-            n_off=0,
-            n_settled=0,
-            n_contact=0,
-            n_contact_band=0,
-            n_window=0,
-            n_window_band=0,
-            n_settled2=0,
-            n_polished=0,
-            d_n=0,
-            d_sq=0.0,
-            steps=0,
-            over_max=None,
-            settling_max=None,
-        )
+        # the running figures (None: no sample yet), and their counts
+        none = ("p_max o_max v_max det_min far_max off_t err_max meas_max "
+                "err2_max d_max angle_max angle_settled_max over last_out "
+                "over_max settling_max").split()  # fmt: skip
+        counts = ("n_valid n_off n_settled n_contact n_contact_band n_window "
+                  "n_window_band n_settled2 n_polished d_n steps").split()  # fmt: skip
+        a = dict.fromkeys(none) | dict.fromkeys(counts, 0)
+        a.update(p_sq=0.0, d_sq=0.0, finite=True)
         self._a = a
         self._first = None  # the first contact's time
         self._F_prev = None  # the force reference's last folded sample
@@ -117,6 +88,9 @@ class FoldedFigures:
         self._step = None  # the open step: (tc, target, sign)
         self._press = _Pressing(tuple(int(i) for i in self._axes[self._axes < 3]))
         self._press2 = _Pressing((2,))  # the canopy's (its normal force)
+        # the rows whose walk-backs a fold must not cut (both masks')
+        rows = set(self._press.rows) | set(self._press2.rows if self._canopy else ())
+        self._rows = sorted(rows)
 
     # -- folding -------------------------------------------------------------
 
@@ -155,9 +129,7 @@ class FoldedFigures:
         n = columns["t"].size
         if not self._force:
             return n
-        rows = sorted(
-            set(self._press.rows) | set(self._press2.rows if self._canopy else ())
-        )
+        rows = self._rows
         if not rows:
             return n - 1
         F = columns["F_desired"][rows]

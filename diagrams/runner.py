@@ -142,12 +142,16 @@ def build_run(scenario: Scenario, meshcat=None) -> RunDiagram:
         )
     diagram = builder.Build()
     diagram.set_name(f"opspace_{scenario.robot}")
-    decimation = 1
-    if scenario.log_period:
-        decimation = int(round(scenario.log_period / scenario.task.period))
-    return RunDiagram(
-        diagram, station, stack, loggers, visualizer, meshcat, scenario, decimation
-    )
+    return RunDiagram(diagram, station, stack, loggers, visualizer, meshcat,
+                      scenario, asked_decimation(scenario))  # fmt: skip
+
+
+def asked_decimation(scenario) -> int:
+    """The control ticks between two logged samples ``log_period`` asks
+    for (1: every tick's)."""
+    if not scenario.log_period:
+        return 1
+    return int(round(scenario.log_period / scenario.task.period))
 
 
 def _connect_by_name(builder, source, sink) -> None:
@@ -253,8 +257,7 @@ def kept_log_period(scenario, duration: float) -> float:
     """The period of the samples a run of ``scenario`` for ``duration`` s
     keeps in its logs (0: every tick's)."""
     period = scenario.task.period
-    asked = int(round(scenario.log_period / period)) if scenario.log_period else 1
-    n = log_decimation(asked, period, duration)
+    n = log_decimation(asked_decimation(scenario), period, duration)
     return 0.0 if n <= 1 else n * period
 
 
