@@ -60,6 +60,7 @@ from pydrake.geometry import (
     GeometrySet,
     Mesh,
     ProximityProperties,
+    SceneGraphConfig,
 )
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
@@ -177,7 +178,9 @@ def add_surfaces(scenario: Scenario, plant, p_WT0: np.ndarray) -> list[Surface]:
         )
         props.AddProperty("material", "relaxation_time", s.relaxation_time)
         world = plant.world_body()
-        plant.RegisterCollisionGeometry(world, X_WB, shape, s.name, props)
+        plant.RegisterCollisionGeometry(
+            world, X_WB, shape, s.name, _with_scene_defaults(props)
+        )
         plant.RegisterVisualGeometry(
             world, X_WB, shape, s.name, np.array([0.55, 0.6, 0.65, 1.0])
         )
@@ -263,6 +266,32 @@ def _properties(c) -> ProximityProperties:
         properties=props,
     )
     props.AddProperty("material", "relaxation_time", c.relaxation_time)
+    return _with_scene_defaults(props)
+
+
+#: (group, name) of each proximity property SceneGraph fills in from its
+#: config's defaults where a geometry has none, and the default's field.
+_DEFAULTED = (("hydroelastic", "hydroelastic_modulus", "hydroelastic_modulus"),
+              ("hydroelastic", "resolution_hint", "resolution_hint"),
+              ("hydroelastic", "slab_thickness", "slab_thickness"),
+              ("material", "hunt_crossley_dissipation", "hunt_crossley_dissipation"),
+              ("material", "relaxation_time", "relaxation_time"),
+              ("material", "point_contact_stiffness", "point_stiffness"))  # fmt: skip
+
+
+def _with_scene_defaults(props: ProximityProperties) -> ProximityProperties:
+    """``props`` with the values SceneGraph's defaults would give the
+    properties it lacks (``SceneGraphConfig().default_proximity_properties``:
+    for a rigid geometry the modulus and the point-contact stiffness), set
+    at registration. Otherwise every context made of the diagram fills them
+    in and rebuilds that geometry's hydroelastic mesh and its bounding-volume
+    tree: for the canopy 3–4 s a context (profiled: 27 % of a 3 s
+    canopy_strip run), the same contact either way."""
+    defaults = SceneGraphConfig().default_proximity_properties
+    for group, name, field in _DEFAULTED:
+        value = getattr(defaults, field)
+        if value is not None and not props.HasProperty(group, name):
+            props.AddProperty(group, name, value)
     return props
 
 

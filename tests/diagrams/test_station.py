@@ -228,3 +228,50 @@ def test_the_chassis_passes_under_the_canopy_and_the_arm_does_not():
     x[: plant.num_positions(), 0], x[: plant.num_positions(), 1] = q0, under
     clearance = robot_canopy_clearance(station, "canopy", [0.0, 0.1], x)
     assert clearance[0] > 0.05 and clearance[1] < 0.0
+
+
+def _proximity(inspector, geometry_id) -> dict:
+    """(group, name) -> the property's value (or its type, where pydrake
+    cannot read it) of a geometry's proximity properties."""
+    props = inspector.GetProximityProperties(geometry_id)
+    out = {}
+    for group in props.GetGroupNames():
+        for name, value in props.GetPropertiesInGroup(group).items():
+            try:
+                value = value.get_value()
+            except RuntimeError:  # (a C++ enum without a Python binding)
+                value = type(value).__name__
+            if hasattr(value, "static_friction"):  # CoulombFriction
+                value = (value.static_friction(), value.dynamic_friction())
+            out[group, name] = value
+    return out
+
+
+@pytest.mark.parametrize("name", ["canopy_strip", "canopy_bubble_mesh",
+                                  "force_steps_fixed_base"])  # fmt: skip
+def test_a_context_adds_no_contact_property_to_the_canopy_or_the_surfaces(name):
+    """The canopy's and the surfaces' contact properties are complete at
+    registration: a context of the diagram (SceneGraph filling in its
+    defaults) leaves them as they are, so that it does not rebuild their
+    hydroelastic meshes (3–4 s a context for the canopy), and the values it
+    would have given them are the ones they have (the same contact)."""
+    station = make_station(load_scenario(name))
+    scene_graph = station.scene_graph
+    model = scene_graph.model_inspector()
+    context = station.diagram.CreateDefaultContext()
+    query = scene_graph.get_query_output_port().Eval(
+        scene_graph.GetMyContextFromRoot(context)
+    )
+    robot_names = ("puma::", "xr4000::")  # (no hydroelastic role: nothing built)
+    checked = 0
+    for geometry_id in model.GetAllGeometryIds():
+        if model.GetProximityProperties(geometry_id) is None:
+            continue
+        if model.GetName(geometry_id).startswith(robot_names):
+            continue
+        before = _proximity(model, geometry_id)
+        after = _proximity(query.inspector(), geometry_id)
+        assert after == before, model.GetName(geometry_id)
+        assert ("material", "point_contact_stiffness") in before
+        checked += 1
+    assert checked >= 1
