@@ -12,45 +12,57 @@ command exits with status 1.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 import traceback
 
 from opspace.analysis.validation import ConfigError
 
-from . import (
-    bench,
-    compare,
-    diagram,
-    help_texts,
-    identify,
-    live,
-    run,
-    signals,
-    sweep,
-    view,
-)
+from . import help_texts, signals
 
 
 class _ListCommand:
     """``opspace list``: the scenarios, one line each."""
 
-    add_arguments = staticmethod(run.list_arguments)
-    main = staticmethod(run.list_main)
+    @staticmethod
+    def add_arguments(parser) -> None:
+        from . import run
+
+        run.list_arguments(parser)
+
+    @staticmethod
+    def main(args) -> int:
+        from . import run
+
+        return run.list_main(args)
 
 
-#: (name, module, help) of every subcommand.
+#: (name, module of opspace.apps, help) of every subcommand.
 SUBCOMMANDS = (
-    ("list", _ListCommand, "the scenarios, one line each"),
-    ("run", run, "run one scenario: metrics, logs, plots and a Meshcat replay"),
-    ("view", view, "show a robot model and its frames in Meshcat"),
-    ("live", live, "steer the robot live in Meshcat and switch its handling method"),
-    ("diagram", diagram, "the picture of a run's diagram (Graphviz)"),
-    ("compare", compare, "two runs side by side, or every handling method (--suite)"),
-    ("sweep", sweep, "a parameter sweep over a scenario, on Dask"),
-    ("identify", identify, "the singularity report of chapter 4"),
-    ("bench", bench, "controller cost per tick and simulation speed"),
-)
+    ("list", "list", "the scenarios, one line each"),
+    ("run", "run", "run one scenario: metrics, logs, plots and a Meshcat replay"),
+    ("view", "view", "show a robot model and its frames in Meshcat"),
+    ("live", "live", "steer the robot live in Meshcat and switch its handling method"),
+    ("diagram", "diagram", "the picture of a run's diagram (Graphviz)"),
+    ("compare", "compare", "two runs side by side, or every handling method (--suite)"),
+    ("sweep", "sweep", "a parameter sweep over a scenario, on Dask"),
+    ("identify", "identify", "the singularity report of chapter 4"),
+    ("bench", "bench", "controller cost per tick and simulation speed"),
+)  # fmt: skip
+
+
+def subcommand_module(name: str):
+    """The module of a subcommand (``add_arguments``, ``main``), imported
+    when first asked for: ``opspace run`` loads what a run needs, not the
+    benchmark's or the identification's libraries (``opspace --version``
+    took 6–7 s with every subcommand imported, measured on a loaded 2-core
+    machine)."""
+    module = dict((n, m) for n, m, _ in SUBCOMMANDS)[name]
+    if module == "list":
+        return _ListCommand
+    return importlib.import_module(f"opspace.apps.{module}")
+
 
 #: What a user's input can cause (one line, status 2); anything else is a bug.
 USER_ERRORS = (ConfigError,)
@@ -67,7 +79,10 @@ def version() -> str:
         return "unknown"
 
 
-def make_parser() -> argparse.ArgumentParser:
+def make_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command's parser; with ``command`` (a subcommand's name) only that
+    subcommand's arguments are declared (and its module imported): the
+    others keep their names and help, enough for the top-level ``--help``."""
     parser = argparse.ArgumentParser(
         prog="opspace",
         description="Singularity-robust operational space control of a PUMA 560 "
@@ -80,14 +95,16 @@ def make_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"opspace {version()}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
-    for name, module, help_text in SUBCOMMANDS:
+    for name, _, help_text in SUBCOMMANDS:
         sub = subparsers.add_parser(
             name, help=help_text, description=help_texts.description(name),
             epilog=help_texts.epilog(name),
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )  # fmt: skip
-        module.add_arguments(sub)
-        sub.set_defaults(_main=module.main)
+        if command is None or command == name:
+            module = subcommand_module(name)
+            module.add_arguments(sub)
+            sub.set_defaults(_main=module.main)
     _complete(parser)
     return parser
 
@@ -102,8 +119,23 @@ def _complete(parser) -> None:
     argcomplete.autocomplete(parser)
 
 
+def _command_in(argv: list[str]) -> str | None:
+    """The subcommand ``argv`` names (its first word not an option; the
+    top-level options take no value), or None."""
+    names = {name for name, _, _ in SUBCOMMANDS}
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in names else None
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = make_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = _command_in(argv)
+    # (an unknown word: every subcommand declared, so that argparse's error
+    # lists them; a completion request: every one too)
+    full = command is None and "_ARGCOMPLETE" in os.environ
+    parser = make_parser(None if full else command or "")
     args = parser.parse_args(argv)
     signals.install()
     try:

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
 
 AXES = ("x", "y", "z")
 
@@ -13,7 +12,11 @@ AXES = ("x", "y", "z")
 def _subplots(*args, figsize=None, **kwargs):
     """A figure and its axes, without pyplot: no global backend, no state
     (the plots render the same from the command line, a worker or a
-    notebook, whose own backend is left alone)."""
+    notebook, whose own backend is left alone). matplotlib is imported
+    here, at the first plot: a command that plots nothing (``--version``,
+    a bad input, a run without plots) does not wait for it (~1 s)."""
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=figsize)
     return fig, fig.subplots(*args, **kwargs)
 

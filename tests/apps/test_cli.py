@@ -205,6 +205,34 @@ def test_version(capsys):
     assert re.match(r"opspace \d+\.\d+", capsys.readouterr().out)
 
 
+@pytest.mark.parametrize("argv, loaded, not_loaded", [
+    (["--version"], [], ["pydrake", "matplotlib", "numba", "sympy"]),
+    (["run", "no_such_scenario"], ["opspace.apps.run"],
+     ["matplotlib", "sympy", "opspace.apps.bench", "opspace.apps.identify"]),
+])  # fmt: skip
+def test_a_command_imports_only_what_it_needs(argv, loaded, not_loaded):
+    """The subcommands' modules load when asked for: ``--version`` answers
+    without Drake, and a run's bad input before matplotlib (plots) or the
+    identification's sympy are imported."""
+    code = (
+        "import sys\n"
+        "from opspace.apps.cli import main\n"
+        "try:\n"
+        f"    main({argv!r})\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "print(sorted(m for m in sys.modules if '.' not in m or "
+        "m.startswith('opspace.apps.')))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                          text=True, timeout=120)  # fmt: skip
+    modules = eval(done.stdout.strip().splitlines()[-1])
+    for name in loaded:
+        assert name in modules, name
+    for name in not_loaded:
+        assert name not in modules, name
+
+
 def test_run_json_prints_the_metrics_as_json(tmp_path, capsys):
     import json
 
