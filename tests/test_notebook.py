@@ -4,11 +4,13 @@ render: it cannot go stale."""
 from pathlib import Path
 
 import nbformat
+import pytest
 from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_the_tour_executes_and_its_pictures_render(tmp_path):
     notebook = nbformat.read(ROOT / "docs" / "notebooks" / "tour.ipynb", as_version=4)
     assert all(not c.get("outputs") for c in notebook.cells if c.cell_type == "code")

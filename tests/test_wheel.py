@@ -12,6 +12,8 @@ import sys
 import sysconfig
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -22,6 +24,7 @@ def _run(argv, cwd, timeout=300):
     return done.stdout
 
 
+@pytest.mark.slow
 def test_the_wheel_runs_from_a_fresh_venv_outside_the_repository(tmp_path):
     wheels = tmp_path / "wheels"
     _run([sys.executable, "-m", "pip", "wheel", "--no-deps",

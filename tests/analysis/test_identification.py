@@ -281,6 +281,7 @@ def test_pa10_elbow_alone_is_singular_but_s2_alone_is_not(pa10):
 # --------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_puma7_completeness_check_finds_the_coupled_singularity():
     ident = make_identifier("puma7")
     conditions, _ = find_conditions(ident)
@@ -307,6 +308,7 @@ def xr4000():
     return ident, conditions
 
 
+@pytest.mark.slow
 def test_xr4000_position_singularity_q5_minus_90_and_q56_plus_2_68(xr4000):
     from opspace.analysis.identification import fixed_joints as _fixed_joints
 
@@ -327,6 +329,7 @@ def test_xr4000_position_singularity_q5_minus_90_and_q56_plus_2_68(xr4000):
         assert ident.generic_drop([c])[0] == 0
 
 
+@pytest.mark.slow
 def test_xr4000_orientation_singularity_s7_s8_s56(xr4000):
     ident, conditions = xr4000
     triple = [_by_text(conditions, n) for n in ("s8", "s56", "s7")]
@@ -340,6 +343,7 @@ def test_xr4000_orientation_singularity_s7_s8_s56(xr4000):
     assert not any(r["missed_by_J_omega"] for r in check.results)
 
 
+@pytest.mark.slow
 def test_the_base_shrinks_the_singular_part_of_the_joint_space(xr4000):
     ident_xr, conditions_xr = xr4000
     ident_puma = make_identifier("puma560")
@@ -410,6 +414,7 @@ def test_pa10_jacobian_in_frame_4_is_eq_4_7_to_4_9(pa10):
     assert J4[:3, 4:] == sp.zeros(3, 3)  # the wrist point: J12 = 0 (eq. 4.10)
 
 
+@pytest.mark.slow
 def test_prune_drops_a_set_whose_branches_lie_in_simpler_families():
     """puma7: A ∧ H ∧ P ∧ s5 = 0 (A, P elbow-type factors, H the head) has a
     drop-2 branch (the arm straight up, inside A ∧ H ∧ E = 0, E = a4 s4 - d5 c4)

@@ -19,7 +19,9 @@ def test_symbolic_wrist_jacobian_equals_drakes(robot):
         np.testing.assert_allclose(J_symbolic, ident.J(q), atol=1e-12)
 
 
-@pytest.mark.parametrize("robot", ["pa10", "puma560_xr4000"])
+@pytest.mark.parametrize(
+    "robot", ["pa10", pytest.param("puma560_xr4000", marks=pytest.mark.slow)]
+)
 def test_condition_system_jacobian_is_the_derivative(robot):
     """The analytic dF/dq that the least-squares solve uses, against central
     differences, for every factor of the robot at once (revolute and

@@ -46,6 +46,7 @@ def test_short_polishing_holds_the_force_in_its_band(name, overrides):
     assert metrics["torque_jump_p99_Nm"] < 5.0
 
 
+@pytest.mark.slow
 def test_wrist_crossing_holds_the_canopy_with_the_handler_better_than_without():
     """Fig. 8.8 (canopy_wrist_crossing, its first 13 s: two straight-wrist
     crossings): with the handler on the 9-joint robot det J of the arm

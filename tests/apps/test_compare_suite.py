@@ -22,6 +22,7 @@ def _pair(tmp_path, method):
     return cs.run_pair(base, text, str(folder), False), folder
 
 
+@pytest.mark.slow
 def test_a_handling_method_beats_the_plain_osf_on_the_wrist_path(tmp_path):
     """The wrist path of the suite (5 % mass error): the plain OSF kicks at
     the straight wrist (its largest torque jump is far above the method's),

@@ -33,6 +33,7 @@ def _force_at(result, t0, t1):
     return s["f_true_T"][2][mask]
 
 
+@pytest.mark.slow
 def test_sensor_dropout_and_spike():
     result = _run("fault_sensor")
     m = result.metrics
@@ -43,6 +44,7 @@ def test_sensor_dropout_and_spike():
     assert _force_at(result, 3.5, 3.99).min() > 13.0  # the stale sample: no harm
 
 
+@pytest.mark.slow
 def test_base_link_loss_stops_the_base_and_the_force_holds():
     result = _run("fault_base_link")
     t = result.logs["base_command_t"]

@@ -70,9 +70,10 @@ def test_escapes_reach_their_goal(name, overrides):
     assert metrics["joint_speed_max_rad_s"] < PUMA_JOINT_SPEED_LIMIT
 
 
-@pytest.mark.parametrize(
-    "overrides", ["", "trajectory: {displacement: [-0.0342, -0.0068, -0.0198]}"]
-)
+@pytest.mark.parametrize("overrides", [
+    "", pytest.param("trajectory: {displacement: [-0.0342, -0.0068, -0.0198]}",
+                     marks=pytest.mark.slow),
+])  # fmt: skip
 def test_elbow_exit_rattles_without_replanning_and_crosses_once_with(overrides):
     prefix = f"{overrides}\n" if overrides else ""
     replanned = _metrics("elbow_exit", overrides)
@@ -83,6 +84,7 @@ def test_elbow_exit_rattles_without_replanning_and_crosses_once_with(overrides):
     assert rattling["region_boundary_crossings"] > 1
 
 
+@pytest.mark.slow
 def test_feasible_wrist_paths_track_as_well_as_a_nonsingular_one():
     import numpy as np
 

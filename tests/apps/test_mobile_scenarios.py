@@ -29,6 +29,7 @@ def test_smoke(name):
         assert metrics["contact_lost"] is False
 
 
+@pytest.mark.slow
 def test_the_fast_ellipse_keeps_the_tool_still_while_the_base_runs_it():
     from opspace.analysis.trajectories import JointEllipse
 

@@ -42,6 +42,7 @@ def _points(values, base=SHORT):
     return points
 
 
+@pytest.mark.slow
 def test_three_points_on_two_workers_then_resumed(tmp_path, capsys):
     out = tmp_path / "sweep"
     args = [
@@ -182,6 +183,7 @@ def test_an_unreachable_scheduler_is_an_error(tmp_path):
         sw._client(1, "tcp://127.0.0.1:9")
 
 
+@pytest.mark.slow
 def test_a_point_whose_worker_dies_is_run_again(tmp_path):
     points = _points("30,31")
     out = tmp_path / "sweep"

@@ -61,6 +61,7 @@ def _streamed_against_batch(name, duration):
     return full
 
 
+@pytest.mark.slow
 def test_the_canopy_streamed_in_spans_of_any_length_has_the_batch_figures(
     monkeypatch,
 ):
