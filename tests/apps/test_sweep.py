@@ -4,6 +4,7 @@ Dask cluster of worker processes."""
 import json
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -178,9 +179,13 @@ def test_bad_input_is_one_line_before_anything_runs(tmp_path, sets, words):
     assert not out.exists()
 
 
-def test_an_unreachable_scheduler_is_an_error(tmp_path):
+def test_an_unreachable_scheduler_is_an_error(tmp_path, monkeypatch):
+    # (a refused port: Dask retries until its timeout, 20 s by default)
+    monkeypatch.setattr(sw, "CONNECT_TIMEOUT", 2.0)
+    start = time.perf_counter()
     with pytest.raises(ValueError, match="unreachable"):
         sw._client(1, "tcp://127.0.0.1:9")
+    assert time.perf_counter() - start < 2.0 + 5.0 + 5.0  # its own deadline
 
 
 @pytest.mark.slow
