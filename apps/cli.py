@@ -38,18 +38,19 @@ class _ListCommand:
         return run.list_main(args)
 
 
-#: (name, module of opspace.apps, help) of every subcommand.
+#: (name, help) of every subcommand; its module is opspace.apps.<name>
+#: (``list``'s: :class:`_ListCommand`).
 SUBCOMMANDS = (
-    ("list", "list", "the scenarios, one line each"),
-    ("run", "run", "run one scenario: metrics, logs, plots and a Meshcat replay"),
-    ("view", "view", "show a robot model and its frames in Meshcat"),
-    ("live", "live", "steer the robot live in Meshcat and switch its handling method"),
-    ("diagram", "diagram", "the picture of a run's diagram (Graphviz)"),
-    ("compare", "compare", "two runs side by side, or every handling method (--suite)"),
-    ("sweep", "sweep", "a parameter sweep over a scenario, on Dask"),
-    ("identify", "identify", "the singularity report of chapter 4"),
-    ("bench", "bench", "controller cost per tick and simulation speed"),
-)  # fmt: skip
+    ("list", "the scenarios, one line each"),
+    ("run", "run one scenario: metrics, logs, plots and a Meshcat replay"),
+    ("view", "show a robot model and its frames in Meshcat"),
+    ("live", "steer the robot live in Meshcat and switch its handling method"),
+    ("diagram", "the picture of a run's diagram (Graphviz)"),
+    ("compare", "two runs side by side, or every handling method (--suite)"),
+    ("sweep", "a parameter sweep over a scenario, on Dask"),
+    ("identify", "the singularity report of chapter 4"),
+    ("bench", "controller cost per tick and simulation speed"),
+)
 
 
 def subcommand_module(name: str):
@@ -58,10 +59,9 @@ def subcommand_module(name: str):
     benchmark's or the identification's libraries (``opspace --version``
     took 6–7 s with every subcommand imported, measured on a loaded 2-core
     machine)."""
-    module = dict((n, m) for n, m, _ in SUBCOMMANDS)[name]
-    if module == "list":
+    if name == "list":
         return _ListCommand
-    return importlib.import_module(f"opspace.apps.{module}")
+    return importlib.import_module(f"opspace.apps.{name}")
 
 
 #: What a user's input can cause (one line, status 2); anything else is a bug.
@@ -95,7 +95,7 @@ def make_parser(command: str | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"opspace {version()}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
-    for name, _, help_text in SUBCOMMANDS:
+    for name, help_text in SUBCOMMANDS:
         sub = subparsers.add_parser(
             name, help=help_text, description=help_texts.description(name),
             epilog=help_texts.epilog(name),
@@ -122,7 +122,7 @@ def _complete(parser) -> None:
 def _command_in(argv: list[str]) -> str | None:
     """The subcommand ``argv`` names (its first word not an option; the
     top-level options take no value), or None."""
-    names = {name for name, _, _ in SUBCOMMANDS}
+    names = {name for name, _ in SUBCOMMANDS}
     for word in argv:
         if not word.startswith("-"):
             return word if word in names else None
@@ -132,10 +132,9 @@ def _command_in(argv: list[str]) -> str | None:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     command = _command_in(argv)
-    # (an unknown word: every subcommand declared, so that argparse's error
-    # lists them; a completion request: every one too)
-    full = command is None and "_ARGCOMPLETE" in os.environ
-    parser = make_parser(None if full else command or "")
+    if command is None and "_ARGCOMPLETE" not in os.environ:
+        command = ""  # none named: only argparse's usage, help or error
+    parser = make_parser(command)  # (a completion request: every subcommand)
     args = parser.parse_args(argv)
     signals.install()
     try:

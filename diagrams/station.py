@@ -160,26 +160,10 @@ def add_surfaces(scenario: Scenario, plant, p_WT0: np.ndarray) -> list[Surface]:
         )
         X_WB = RigidTransform(top - np.array([0.0, 0.0, s.size[2] / 2]))
         shape = Box(*s.size)
-        props = ProximityProperties()
-        if s.compliant:
-            AddCompliantHydroelasticProperties(
-                resolution_hint=min(s.size) / 2,
-                hydroelastic_modulus=s.hydroelastic_modulus,
-                properties=props,
-            )
-        else:
-            AddRigidHydroelasticProperties(
-                resolution_hint=min(s.size), properties=props
-            )
-        AddContactMaterial(
-            dissipation=s.hunt_crossley_dissipation,
-            friction=CoulombFriction(s.friction, s.friction),
-            properties=props,
-        )
-        props.AddProperty("material", "relaxation_time", s.relaxation_time)
+        hints = (min(s.size) / 2, min(s.size))  # (compliant, rigid)
         world = plant.world_body()
         plant.RegisterCollisionGeometry(
-            world, X_WB, shape, s.name, _with_scene_defaults(props)
+            world, X_WB, shape, s.name, _properties(s, *hints)
         )
         plant.RegisterVisualGeometry(
             world, X_WB, shape, s.name, np.array([0.55, 0.6, 0.65, 1.0])
@@ -250,16 +234,17 @@ def _add_velocity_servo(builder, scenario: Scenario, plant):
     return (to_state.get_input_port(), "robot.velocity_command")
 
 
-def _properties(c) -> ProximityProperties:
-    """Hydroelastic contact properties of a surface or canopy config."""
+def _properties(c, compliant_hint=0.02, rigid_hint=0.02) -> ProximityProperties:
+    """Hydroelastic contact properties of a surface or canopy config, its
+    mesh's resolution hint [m] by its compliance (the canopy's 2 cm)."""
     props = ProximityProperties()
     if c.compliant:
         AddCompliantHydroelasticProperties(
-            resolution_hint=0.02, hydroelastic_modulus=c.hydroelastic_modulus,
-            properties=props,
+            resolution_hint=compliant_hint,
+            hydroelastic_modulus=c.hydroelastic_modulus, properties=props,
         )  # fmt: skip
     else:
-        AddRigidHydroelasticProperties(resolution_hint=0.02, properties=props)
+        AddRigidHydroelasticProperties(resolution_hint=rigid_hint, properties=props)
     AddContactMaterial(
         dissipation=c.hunt_crossley_dissipation,
         friction=CoulombFriction(c.friction, c.friction),

@@ -187,7 +187,7 @@ def test_help_is_plain_sentences_with_examples(capsys):
     sentences and an examples section."""
     from opspace.apps.cli import SUBCOMMANDS
 
-    for name in [None] + [n for n, _, _ in SUBCOMMANDS]:
+    for name in [None] + [n for n, _ in SUBCOMMANDS]:
         argv = ["--help"] if name is None else [name, "--help"]
         with pytest.raises(SystemExit):
             main(argv)
