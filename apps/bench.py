@@ -279,9 +279,16 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
     ``duration`` s with the sweep in place (its drift along the canopy
     off, so that the first and the last minute polish under the same
     conditions; the canopy placed so that it polishes 10 cm nearer its
-    ridge than the job's start), logs every ``log_period`` s, outputs in
-    ``out``. Its peak RSS (getrusage of the child), real-time factor and
-    :func:`long_run_statistics`."""
+    ridge than the job's start), the sensor's zero without its drift (its
+    power-on offset, tared, and its noise kept), logs every ``log_period``
+    s, outputs in ``out``. Its peak RSS (getrusage of the child), real-time
+    factor and :func:`long_run_statistics`.
+
+    Why no drift: the strip tares once, before it lands, and the job
+    re-tares in free air every 24 s (docs/canopy.md); polishing in place
+    with the drifting zero, the moment loop tilts the pad off the normal
+    (1° to 17° in 800 s), the wrist goes straight at about 840 s and the
+    plain law loses the canopy (docs/reliability.md)."""
     import shutil
     import subprocess
     import sys
@@ -301,7 +308,8 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
         # there, it crossed the rim; further along, at x = -0.6 m, the arm
         # settled with its wrist 13° from straight and lost the canopy at
         # 331 s when it went straight)
-        "environment: {canopy: {tool_over: [-0.9, -0.1]}}}",
+        "environment: {canopy: {tool_over: [-0.9, -0.1]}}, "
+        "sensor: {drift_rate: [0, 0, 0, 0, 0, 0], drift_std: [0, 0, 0, 0, 0, 0]}}",
     ]  # fmt: skip
     start = time.perf_counter()
     with tempfile.TemporaryFile() as err:  # (a pipe could fill and block it)
@@ -317,7 +325,7 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
     metrics = json.loads((folder / "metrics.json").read_text())
     with np.load(folder / "log.npz") as data:
         log = {k: data[k] for k in data.files}
-    report = {"scenario": "canopy_strip (sweep in place)",
+    report = {"scenario": "canopy_strip (sweep in place, zero without drift)",
               "simulated_s": duration, "log_period_s": log_period,
               "kept_log_period_s": float(np.median(np.diff(log["state_t"]))),
               "out": str(folder), "peak_rss_MB": peak_kb / 1024.0,
