@@ -21,25 +21,8 @@ from opspace.analysis.validation import ConfigError
 
 from . import help_texts, signals
 
-
-class _ListCommand:
-    """``opspace list``: the scenarios, one line each."""
-
-    @staticmethod
-    def add_arguments(parser) -> None:
-        from . import run
-
-        run.list_arguments(parser)
-
-    @staticmethod
-    def main(args) -> int:
-        from . import run
-
-        return run.list_main(args)
-
-
 #: (name, help) of every subcommand; its module is opspace.apps.<name>
-#: (``list``'s: :class:`_ListCommand`).
+#: (``list``'s: opspace.apps.scenario_list).
 SUBCOMMANDS = (
     ("list", "the scenarios, one line each"),
     ("run", "run one scenario: metrics, logs, plots and a Meshcat replay"),
@@ -59,9 +42,8 @@ def subcommand_module(name: str):
     benchmark's or the identification's libraries (``opspace --version``
     took 6–7 s with every subcommand imported, measured on a loaded 2-core
     machine)."""
-    if name == "list":
-        return _ListCommand
-    return importlib.import_module(f"opspace.apps.{name}")
+    module = "scenario_list" if name == "list" else name
+    return importlib.import_module(f"opspace.apps.{module}")
 
 
 #: What a user's input can cause (one line, status 2); anything else is a bug.

@@ -44,7 +44,6 @@ from opspace.diagrams.scenario import (
     Scenario,
     apply_overrides,
     load_scenario,
-    scenario_names,
     scenario_path,
 )
 
@@ -394,30 +393,6 @@ def _name(name_or_file: str) -> str:
         stem[: -len(".scenario.yaml")] if stem.endswith(".scenario.yaml") else path.stem
     )
     return safe_name(name)
-
-
-def thesis_figure(description: str) -> str:
-    """The thesis figure(s) a scenario's description names ("Fig. 8.7",
-    "Figs. 7.5-7.6"), or "-"."""
-    import re
-
-    found = re.search(r"Figs?\. [0-9][0-9.,\- ]*[0-9]", description)
-    return found.group(0).rstrip(", ") if found else "-"
-
-
-def list_main(args: argparse.Namespace) -> int:
-    names = scenario_names()
-    width = max(len(n) for n in names)
-    print(f"{'scenario':<{width}}  {'thesis':<15} what it does")
-    for name in names:
-        scenario = load_scenario(name)
-        figure = thesis_figure(scenario.description)
-        print(f"{name:<{width}}  {figure:<15} {scenario.description}")
-    return 0
-
-
-def list_arguments(parser: argparse.ArgumentParser) -> None:
-    del parser
 
 
 __all__ = ["ConfigError", "run"]

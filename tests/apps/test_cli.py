@@ -207,6 +207,8 @@ def test_version(capsys):
 
 @pytest.mark.parametrize("argv, loaded, not_loaded", [
     (["--version"], [], ["pydrake", "matplotlib", "numba", "sympy"]),
+    (["list"], ["opspace.apps.scenario_list"],
+     ["pydrake", "matplotlib", "numba", "opspace.apps.run"]),
     (["run", "no_such_scenario"], ["opspace.apps.run"],
      ["matplotlib", "sympy", "opspace.apps.bench", "opspace.apps.identify"]),
 ])  # fmt: skip

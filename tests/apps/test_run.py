@@ -104,6 +104,18 @@ def test_list_names_the_scenarios(capsys):
     assert "free_motion" in text and "force_steps_fixed_base" in text
 
 
+@pytest.mark.parametrize("name", ["free_motion", "canopy_strip", "wrist_escape"])
+def test_the_list_reads_the_description_the_scenario_has(name):
+    """``opspace list`` reads the files' descriptions without building the
+    scenarios (their tags ignored): the same text as the loaded scenario's."""
+    from opspace.apps import scenario_list
+    from opspace.diagrams.scenario import load_scenario, scenario_names
+
+    files = scenario_list.shipped()
+    assert list(files) == scenario_names()
+    assert scenario_list.description(files[name]) == load_scenario(name).description
+
+
 def test_seed_makes_the_noise_repeatable(tmp_path):
     def measured(seed):
         out = tmp_path / f"seed{seed}"
