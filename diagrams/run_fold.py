@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from opspace.analysis import metrics as mx
-from opspace.diagrams.run_metrics import run_warnings
+from opspace.diagrams.run_metrics import run_warnings, speed_figures
 
 
 def _max(acc, values):
@@ -74,10 +74,11 @@ class FoldedFigures:
         self.n = 0  # samples folded
         self.t_end = None
         # the running figures (None: no sample yet), and their counts
-        none = ("p_max o_max v_max det_min far_max off_t err_max meas_max "
+        none = ("p_max o_max v_max ratio_max ratio_at det_min far_max off_t "
+                "err_max meas_max "
                 "err2_max d_max angle_max angle_settled_max over last_out "
                 "over_max settling_max").split()  # fmt: skip
-        counts = ("n_valid n_off n_settled n_contact n_contact_band n_window "
+        counts = ("n_valid n_over n_off n_settled n_contact n_contact_band n_window "
                   "n_window_band n_settled2 n_polished d_n steps").split()  # fmt: skip
         a = dict.fromkeys(none) | dict.fromkeys(counts, 0)
         a.update(p_sq=0.0, d_sq=0.0, finite=True)
@@ -149,6 +150,14 @@ class FoldedFigures:
         a["p_sq"] += float(np.sum(norm_p[valid] ** 2))
         a["o_max"] = _max(a["o_max"], norm_o[valid])
         a["v_max"] = _max(a["v_max"], c["v_max"][:m])
+        ratio = c["v_ratio"][:m]
+        a["n_over"] += int(np.count_nonzero(ratio > 1.0))
+        if m:  # the joint of the first largest (or first NaN), as batch's
+            k, prev = int(np.argmax(ratio)), a["ratio_max"]
+            top = ratio[k]
+            if prev is None or top > prev or (np.isnan(top) and not np.isnan(prev)):
+                a["ratio_at"] = int(c["v_ratio_at"][k])
+            a["ratio_max"] = _max(prev, ratio)
         a["finite"] = a["finite"] and bool(c["finite"][:m].all())
         if "det_J_arm" in c:
             det = c["det_J_arm"][:m]
@@ -320,6 +329,7 @@ class FoldedFigures:
         else:
             metrics = mx.pose_figures(np.full(1, np.nan), np.full(1, np.nan))
         metrics["joint_speed_max_rad_s"] = float(a["v_max"])
+        metrics.update(speed_figures(a["ratio_max"], a["n_over"], self.n))
         metrics.update(torque)
         if self._force:
             metrics.update(self._contact_figures(grid, metrics, columns))
@@ -334,7 +344,11 @@ class FoldedFigures:
         far = None if a["far_max"] is None else float(a["far_max"])
         path = (a["off_t"], a["n_off"] / max(self.n, 1), far)
         metrics["warnings"] = run_warnings(
-            self._scenario, self._station.plant, metrics, path=path
+            self._scenario,
+            self._station.plant,
+            metrics,
+            path=path,
+            speed_at=a["ratio_at"],
         )
         return metrics
 

@@ -164,6 +164,7 @@ def derive(run: RunData, start: int = 0) -> tuple[dict, dict, np.ndarray]:
         "t": t.copy(), "norm_p": pose["norm_p"], "norm_o": pose["norm_o"],
         "v_max": np.abs(x[nq:]).max(axis=0), "finite": np.isfinite(x).all(axis=0),
     }  # fmt: skip
+    columns.update(speed_columns(plant, x[nq:]))
     if 0 in sigma:  # (the force figures': only with axes under force control)
         columns.update({"F_desired": F_desired.copy(), "f_true_T": f_true_T,
                         "f_meas_T": f_meas_T, "in_contact": in_contact})  # fmt: skip
@@ -184,6 +185,29 @@ def derive(run: RunData, start: int = 0) -> tuple[dict, dict, np.ndarray]:
         _, series["det_J_arm"] = det_J_arm(plant, tool, x[:nq], arm, start=start)
         columns["det_J_arm"] = series["det_J_arm"]
     return series, columns, p_WT[:, in_contact]
+
+
+def speed_columns(plant, v) -> dict:
+    """Per sample of the joint speeds ``v`` (nv × N): the largest |v_i| over
+    joint i's velocity limit (the model's upper one, the limits being
+    symmetric; a joint without a finite positive limit counts 0) and the
+    index i of it: ``v_ratio``, ``v_ratio_at``."""
+    limits = np.abs(plant.GetVelocityUpperLimits())
+    limited = np.isfinite(limits) & (limits > 0)  # (the others: no limit)
+    ratio = np.zeros(np.shape(v))
+    ratio[limited] = np.abs(v[limited]) / limits[limited, None]
+    if ratio.shape[0] == 0 or ratio.shape[1] == 0:
+        n = ratio.shape[1]
+        return {"v_ratio": np.zeros(n), "v_ratio_at": np.zeros(n, int)}
+    at = np.argmax(ratio, axis=0)
+    return {"v_ratio": ratio[at, np.arange(ratio.shape[1])], "v_ratio_at": at}
+
+
+def speed_figures(ratio_max, n_over, n) -> dict:
+    """The over-speed figures of metrics.json: the largest joint speed over
+    its velocity limit, the share of the samples with one over its limit."""
+    return {"joint_speed_limit_ratio_max": float(ratio_max),
+            "joint_speed_over_limit_fraction": n_over / max(n, 1)}  # fmt: skip
 
 
 def coverage_grid(station):
@@ -272,6 +296,9 @@ def reduce_figures(scenario, station, columns, grid, torque, fractions,
     sigma = scenario.controller.motion_axes
     metrics = mx.pose_figures(columns["norm_p"], columns["norm_o"])
     metrics["joint_speed_max_rad_s"] = float(columns["v_max"].max())
+    ratio = columns["v_ratio"]
+    metrics.update(speed_figures(ratio.max(), np.count_nonzero(ratio > 1.0),
+                                 ratio.size))  # fmt: skip
     metrics.update(torque)
     if 0 in sigma:
         metrics.update(_contact_figures(scenario, station, columns, grid, metrics))
@@ -283,8 +310,10 @@ def reduce_figures(scenario, station, columns, grid, torque, fractions,
     metrics["simulated_time_s"] = float(columns["t"][-1])
     metrics["saturated_fraction"], metrics["safe_mode_fraction"] = fractions
     metrics["non_finite_state"] = bool(not columns["finite"].all())
-    metrics["warnings"] = run_warnings(scenario, station.plant, metrics,
-                                       columns=columns)  # fmt: skip
+    metrics["warnings"] = run_warnings(
+        scenario, station.plant, metrics, columns=columns,
+        speed_at=int(columns["v_ratio_at"][np.argmax(ratio)]),
+    )  # fmt: skip
     return metrics
 
 
@@ -367,7 +396,8 @@ def reach_bound(plant, frame_name: str) -> tuple[object, float] | None:
 
 
 def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
-                 canopy=None, columns=None, path=None) -> list[str]:  # fmt: skip
+                 canopy=None, columns=None, path=None,
+                 speed_at=None) -> list[str]:  # fmt: skip
     """Questionable runs, said in words: a large share of saturated ticks,
     the safe mode, a reference that leaves the robot's reach (a fixed-base
     robot: the distance from its base body beyond the chain's length), a
@@ -375,7 +405,9 @@ def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
     canopy has no surface: with ``surface_following`` the pad is then sent
     over the rim). The path from ``p_desired`` (3 × N, at the times ``t``,
     over ``canopy``), from :func:`derive`'s ``columns`` (``t``, ``off``,
-    ``far``) or from their :func:`path_summary` ``path``."""
+    ``far``) or from their :func:`path_summary` ``path``. A joint faster
+    than its velocity limit (``speed_at``: the velocity index of the
+    fastest over its limit)."""
     if path is None:
         if columns is None:
             columns = _path_columns(scenario, plant, p_desired, t, canopy)
@@ -403,6 +435,16 @@ def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
             f"the robot touched the jig or the canopy (outside the pad) in {touched} "
             "samples (base_collision_samples, robot_canopy_collision_samples)"
         )
+    speed = speed_warning(plant, metrics, speed_at)
+    if speed is not None:
+        warnings.append(speed)
+    asked = metrics.get("base_command_top_speed_ratio_max")
+    if asked is not None and asked > 1.0:
+        warnings.append(
+            f"the controller asked the base for up to {asked:.2f}× its top speed "
+            f"in {100 * metrics['base_command_limited_fraction']:.2f} % of the "
+            "samples (its servo took the top speed instead)"
+        )
     tare = tare_warning(scenario)
     if tare is not None:
         warnings.append(tare)
@@ -425,6 +467,27 @@ def run_warnings(scenario, plant, metrics: dict, p_desired=None, t=None,
                 f"{base.name()}, the arm reaches at most {reach:.3f} m"
             )
     return warnings
+
+
+def speed_warning(plant, metrics, speed_at) -> str | None:
+    """The warning of a joint beyond its velocity limit (the model's: the
+    plant does not enforce it), or None."""
+    ratio = metrics.get("joint_speed_limit_ratio_max")
+    if ratio is None or not ratio > 1.0 or speed_at is None:
+        return None
+    joint = next((plant.get_joint(j) for j in plant.GetJointIndices()
+                  if plant.get_joint(j).velocity_start() <= speed_at
+                  < plant.get_joint(j).velocity_start()
+                  + plant.get_joint(j).num_velocities()), None)  # fmt: skip
+    name = joint.name() if joint is not None else f"velocity {speed_at}"
+    unit = "m/s" if joint is not None and joint.type_name() == "prismatic" else "rad/s"
+    limit = abs(plant.GetVelocityUpperLimits()[speed_at])
+    share = 100 * metrics["joint_speed_over_limit_fraction"]
+    return (
+        f"{name} reached {ratio:.2f}× its velocity limit ({limit:g} {unit}; "
+        f"the model's, which the simulation does not enforce): some joint over "
+        f"its limit in {share:.2f} % of the samples"
+    )
 
 
 def path_summary(columns) -> tuple:

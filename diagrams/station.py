@@ -192,7 +192,8 @@ def _add_actuation(builder, scenario: Scenario, plant) -> list:
     servo = builder.AddNamedSystem(
         "base_servo",
         BaseVelocityServo(plant.num_positions(), nv, base, limits[base],
-                          scenario.base.servo),
+                          scenario.base.servo,
+                          plant.GetVelocityUpperLimits()[base]),
     )  # fmt: skip
     builder.Connect(plant.get_state_output_port(), servo.GetInputPort("state"))
     # u = S_base F_servo + S_arm τ_arm (B = I: actuators in joint order).

@@ -15,6 +15,7 @@ The XR4000 takes only high-level velocity commands for its planar motion
 (base_x, base_y, base_theta) as a velocity loop with an acceleration and a
 force limit, sampled at the servo's rate:
 
+    v_c = limit(v_cmd)
     a = clip(k_v (v_c − v) + k_i ∫(v_c − v) dt, ±a_max)
     F = clip(m̂ a, ±F_max)
 
@@ -22,6 +23,20 @@ with m̂ the servo's own estimate of what it moves (the base with the arm on
 it), F_max the model's effort limits (600 N, 600 N, 150 N m; assumed, see
 models/xr4000.urdf), and an integrator that holds while F saturates. The
 arm's reaction on the base is a disturbance this loop rejects.
+
+**Top speed.** The base's computer takes no command faster than its top
+speeds, whatever the controller sends: ``limit_speed`` scales the planar
+part (v_x, v_y) down, its direction kept, to the ellipse of the x and y
+joints' velocity limits (with equal limits, as in the model: the planar
+speed |(v_x, v_y)| to the top speed, whatever the heading), and clips ω
+to its own (1.0 m/s and 2.0 rad/s in the model, assumed:
+models/xr4000.urdf). A command within them is passed on bit for bit. What
+is limited is the command: the velocity loop may still overshoot it. Without
+it, a controller that had lost the task sent the base anything: in a
+``canopy_strip`` asked for an hour with the drifting sensor, the wrist went
+straight at about 840 s and from 960 s the base was sent 20–80 m/s
+(docs/reliability.md). The base stage reports what was asked
+(``base_command_top_speed_ratio_max``, a warning).
 """
 
 import math
@@ -62,6 +77,21 @@ class BaseServoConfig:
                 raise ConfigError(f"{prefix}.{name} must be > 0")
 
 
+def limit_speed(command, v_max) -> np.ndarray:
+    """The command (v_x, v_y, ω) the base drives at: (v_x, v_y) divided by
+    max(1, |(v_x / v_max[0], v_y / v_max[1])|) (its direction kept; within
+    the limits, divided by exactly 1), ω clipped to ±v_max[2]. A NaN stays
+    NaN; an infinite v_x or v_y points the command along its axes (the
+    limit of its direction)."""
+    x, y = float(command[0]), float(command[1])
+    if math.isinf(x) or math.isinf(y):
+        x = math.copysign(v_max[0], x) if math.isinf(x) else 0.0
+        y = math.copysign(v_max[1], y) if math.isinf(y) else 0.0
+    scale = max(1.0, math.hypot(x / v_max[0], y / v_max[1]))
+    return np.array([x / scale, y / scale,
+                     min(max(command[2], -v_max[2]), v_max[2])])  # fmt: skip
+
+
 class BaseVelocityServo(LeafSystem):
     """See the module docstring.
 
@@ -70,15 +100,23 @@ class BaseVelocityServo(LeafSystem):
         base_velocity_indices: the base joints' entries of v (x, y, θ).
         force_limits: F_max per base joint [N, N, N m].
         config: a :class:`BaseServoConfig`.
+        speed_limits: the top speeds (v_x, v_y, ω) [m/s, m/s, rad/s]
+            (the plant's velocity limits of the base joints); None: none.
     """
 
     def __init__(self, num_positions, num_velocities, base_velocity_indices,
-                 force_limits, config: BaseServoConfig):  # fmt: skip
+                 force_limits, config: BaseServoConfig,
+                 speed_limits=None):  # fmt: skip
         super().__init__()
         self._config = config
         self._nq = num_positions
         self._indices = np.asarray(base_velocity_indices, dtype=int)
         self._F_max = np.asarray(force_limits, dtype=float)
+        if speed_limits is None:
+            speed_limits = np.full(3, np.inf)
+        self._v_max = np.asarray(speed_limits, dtype=float)
+        if self._v_max.shape != (3,) or not (self._v_max > 0).all():
+            raise ValueError(f"speed_limits must be 3 values > 0, got {speed_limits}")
         self._kv = np.asarray(config.kv, float)
         self._ki = np.asarray(config.ki, float)
         self._a_max = np.asarray(config.acceleration_limit, float)
@@ -99,9 +137,14 @@ class BaseVelocityServo(LeafSystem):
     def config(self) -> BaseServoConfig:
         return self._config
 
+    @property
+    def speed_limits(self) -> np.ndarray:
+        """The top speeds (v_x, v_y, ω) the command is limited to."""
+        return self._v_max.copy()
+
     def _update(self, context, discrete_state) -> None:
         v = self._state.Eval(context)[self._nq + self._indices]
-        error = self._command.Eval(context) - v
+        error = limit_speed(self._command.Eval(context), self._v_max) - v
         integral = context.get_discrete_state(self._integral).value()
         a = np.clip(self._kv * error + self._ki * integral, -self._a_max, self._a_max)
         F_raw = self._m * a

@@ -128,16 +128,29 @@ class BaseStage(Stage):
         xy = run.x[iq[:2]]
         if run.before is not None:  # the step from the span before's last
             xy = np.hstack([run.before["x"][iq[:2], None], xy])
-        error = run.reference_log("base_command")[:2] - run.x[iv[:2]]
+        command = run.reference_log("base_command")
+        error = command[:2] - run.x[iv[:2]]
+        # what was asked against the top speeds the servo limits it to
+        # (BaseVelocityServo.limit_speed: the planar ellipse, |ω|)
+        top = np.abs(run.plant.GetVelocityUpperLimits()[np.asarray(iv) - run.nq])
+        ratio = np.maximum(np.hypot(command[0] / top[0], command[1] / top[1]),
+                           np.abs(command[2]) / top[2])  # fmt: skip
         return {"step": np.linalg.norm(np.diff(xy, axis=1), axis=0),
-                "velocity_error": np.linalg.norm(error, axis=0)}  # fmt: skip
+                "velocity_error": np.linalg.norm(error, axis=0),
+                "command_ratio": ratio, "limited": ratio > 1.0,
+                "samples": np.ones(ratio.size)}  # fmt: skip
 
-    folds = {"step": np.sum, "velocity_error": np.max}
+    folds = {"step": np.sum, "velocity_error": np.max, "command_ratio": np.max,
+             "limited": np.sum, "samples": np.sum}  # fmt: skip
 
     def figures(self, columns, run) -> dict:
+        samples = float(np.sum(columns["samples"]))
         return {
             "base_travel_m": float(np.sum(columns["step"])),
             "base_velocity_error_max": float(columns["velocity_error"].max()),
+            "base_command_top_speed_ratio_max": float(columns["command_ratio"].max()),
+            "base_command_limited_fraction": float(np.sum(columns["limited"]))
+            / max(samples, 1.0),
         }
 
     def plots(self, out_dir, run, title) -> None:

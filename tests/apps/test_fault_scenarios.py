@@ -109,10 +109,31 @@ def test_questionable_runs_warn_on_stderr_and_in_the_metrics(tmp_path, capsys):
     assert "warning: the torques saturated" in err
     import json
 
-    warnings = json.loads((out / "metrics.json").read_text())["warnings"]
-    assert len(warnings) == 2
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert len(metrics["warnings"]) == 3
+    # the joints' speeds over their limits, from the log and the URDF's
+    # limits read here (5 rad/s each): the figure and the joint the warning
+    # names
+    import xml.etree.ElementTree as ET
+
+    from opspace.models import model_path
+
+    joints = ET.parse(model_path("puma560.urdf")).getroot().iter("joint")
+    limits = {j.get("name"): float(j.find("limit").get("velocity"))
+              for j in joints if j.get("type") == "revolute"}  # fmt: skip
+    v = np.load(out / "log.npz")["state"][6:, 1:]  # (aligned: run_metrics.align)
+    ratio = np.abs(v) / np.array(list(limits.values()))[:, None]
+    worst = np.unravel_index(np.argmax(ratio), ratio.shape)[0]
+    assert ratio.max() > 1.0
+    assert metrics["joint_speed_limit_ratio_max"] == pytest.approx(ratio.max())
+    assert metrics["joint_speed_over_limit_fraction"] == pytest.approx(
+        np.mean((ratio > 1.0).any(axis=0))
+    )
+    name = list(limits)[worst]
+    assert f"warning: {name} reached {ratio.max():.2f}× its velocity limit" in err
     fine = _run("free_motion", "duration: 1.0").metrics
     assert fine["warnings"] == []
+    assert 0 < fine["joint_speed_limit_ratio_max"] < 1
 
 
 def test_long_run_statistics_compare_the_first_and_the_last_minute():

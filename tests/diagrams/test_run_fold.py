@@ -66,11 +66,19 @@ def _columns(scenario, dt, rng, lost):
     angle[rng.random(n) < 0.01] = np.nan
     det = rng.standard_normal(n)
     det[np.arange(n) % 10 != 0] = np.nan
+    # joint speeds over their limits in some samples (two the same largest;
+    # with ``lost`` a non-finite one too, which batch's max keeps)
+    ratio = 1.3 * rng.random(n)
+    ratio[[n // 3, 2 * n // 3]] = 1.31
+    if lost:
+        ratio[n // 2] = np.nan
     columns = {
         "t": t,
         "norm_p": norm_p,
         "norm_o": norm_o,
         "v_max": rng.random(n),
+        "v_ratio": ratio,
+        "v_ratio_at": rng.integers(0, 9 if scenario.base else 6, n),
         "finite": rng.random(n) > 1e-4,
         "F_desired": F,
         "f_true_T": f,
@@ -111,7 +119,10 @@ def _same(folded, batch):
     assert list(folded) == list(batch)
     for key, value in batch.items():
         if isinstance(value, float):
-            assert folded[key] == pytest.approx(value, rel=1e-12, abs=1e-15), key
+            nan_ok = key == "joint_speed_limit_ratio_max"  # (NaN in a state)
+            assert folded[key] == pytest.approx(
+                value, rel=1e-12, abs=1e-15, nan_ok=nan_ok
+            ), key
         else:
             assert folded[key] == value, key
 
@@ -191,8 +202,9 @@ def _fold_once(scenario, station, columns, at, grid=None):
 def _made(scenario, t, F, f):
     n = t.size
     columns = {"t": t, "norm_p": np.full(n, 1e-3), "norm_o": np.full(n, 1e-2),
-               "v_max": np.ones(n), "finite": np.ones(n, bool), "F_desired": F,
-               "f_true_T": f, "f_meas_T": f,
+               "v_max": np.ones(n), "v_ratio": np.full(n, 0.2),
+               "v_ratio_at": np.zeros(n, int), "finite": np.ones(n, bool),
+               "F_desired": F, "f_true_T": f, "f_meas_T": f,
                "in_contact": np.linalg.norm(f[:3], axis=0)
                > scenario.metrics.contact_threshold, "angle": np.ones(n),
                "det_J_arm": np.ones(n)}  # fmt: skip

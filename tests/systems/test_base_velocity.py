@@ -83,7 +83,7 @@ def test_between_samples_the_command_is_held():
     np.testing.assert_allclose(y, expected, atol=1e-9)
 
 
-def _servo_run(command, duration, config=None, mass=170.0):
+def _servo_run(command, duration, config=None, mass=170.0, speed_limits=None):
     """The servo driving a free body of one translational joint."""
     from pydrake.multibody.plant import MultibodyPlant
     from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
@@ -106,7 +106,7 @@ def _servo_run(command, duration, config=None, mass=170.0):
     plant.Finalize()
     dut = builder.AddSystem(
         BaseVelocityServo(3, 3, [0, 1, 2], [600.0, 600.0, 600.0],
-                          config or BaseServoConfig())
+                          config or BaseServoConfig(), speed_limits)
     )  # fmt: skip
     source = builder.AddSystem(ConstantVectorSource(command))
     builder.Connect(source.get_output_port(), dut.GetInputPort("velocity_command"))
@@ -149,6 +149,64 @@ def test_the_servo_respects_its_force_limit():
     state, force = _servo_run(np.array([0.5, 0.0, 0.0]), 3.0, config, mass=1000.0)
     assert np.abs(force.data()[0]).max() == pytest.approx(600.0)
     assert state.data()[3, -1] == pytest.approx(0.5, abs=2e-3)
+
+
+def test_the_servo_drives_no_faster_than_the_top_speeds_the_direction_kept():
+    """Sent (3, -4) m/s and 5 rad/s with top speeds 1 m/s and 2 rad/s, the
+    base drives at (0.6, -0.8) m/s (1 m/s in the same direction) and 2
+    rad/s; a command within them is untouched."""
+    config = BaseServoConfig(mass_estimate=[150.0, 100.0, 50.0])
+    limits = [1.0, 1.0, 2.0]
+    state, _ = _servo_run(np.array([3.0, -4.0, 5.0]), 3.0, config, mass=50.0,
+                          speed_limits=limits)  # fmt: skip
+    late = state.data()[3:, state.sample_times() > 2.5]
+    expected = np.array([0.6, -0.8, 2.0])
+    np.testing.assert_allclose(late, np.broadcast_to(expected[:, None], late.shape),
+                               atol=1e-3)  # fmt: skip
+    state, _ = _servo_run(np.array([0.5, -0.8, -1.5]), 3.0, config, mass=50.0,
+                          speed_limits=limits)  # fmt: skip
+    late = state.data()[3:, state.sample_times() > 2.5]
+    np.testing.assert_allclose(late[:, -1], [0.5, -0.8, -1.5], atol=1e-3)
+
+
+def test_a_command_within_the_top_speeds_passes_bit_for_bit():
+    """limit_speed: within the limits (at them, −0.0, tiny) the very same
+    floats; beyond, the planar speed at the limit in the same direction;
+    NaN stays NaN; an infinite component points the command along it."""
+    from opspace.systems.base_velocity_servo import limit_speed
+
+    v_max = np.array([1.0, 1.0, 2.0])
+    rng = np.random.default_rng(3)
+    inside = [np.array([-0.0, 0.0, -0.0]), np.array([1.0, 0.0, 2.0]),
+              np.array([0.0, -1.0, -2.0]), np.array([0.6, -0.8, 1e-300])]  # fmt: skip
+    for _ in range(200):
+        c = rng.uniform(-1, 1, 3) * [0.7, 0.7, 2.0]
+        inside.append(c)
+    for c in inside:
+        got = limit_speed(c, v_max)
+        assert got.tobytes() == c.tobytes(), c  # (the sign of −0.0 too)
+    for _ in range(200):
+        c = rng.normal(0, 5, 3)
+        got = limit_speed(c, v_max)
+        planar = np.hypot(*c[:2])
+        if planar > 1.0:
+            assert np.hypot(*got[:2]) == pytest.approx(1.0)
+            np.testing.assert_allclose(got[:2] * planar, c[:2], rtol=1e-12)
+        assert abs(got[2]) <= 2.0 and (abs(c[2]) > 2.0 or got[2] == c[2])
+    nan = limit_speed(np.array([np.nan, 0.5, np.nan]), v_max)
+    assert np.isnan(nan[0]) and np.isnan(nan[2])
+    np.testing.assert_array_equal(limit_speed(np.array([np.inf, 3.0, -np.inf]), v_max),
+                                  [1.0, 0.0, -2.0])  # fmt: skip
+
+
+def test_the_xr4000s_servo_takes_its_top_speeds_from_the_model():
+    """The station's servo limits the command to the base joints' velocity
+    limits of models/xr4000.urdf (1.0 m/s, 1.0 m/s, 2.0 rad/s)."""
+    run = build_run(load_scenario("base_ellipse_slow", "duration: 0.1"))
+    servo = run.station.diagram.GetSubsystemByName("base_servo")
+    np.testing.assert_array_equal(servo.speed_limits, [1.0, 1.0, 2.0])
+    with pytest.raises(ValueError, match="speed_limits"):
+        BaseVelocityServo(3, 3, [0, 1, 2], [1.0] * 3, BaseServoConfig(), [1, 0, 1])
 
 
 def test_the_controllers_base_inertia_is_diagonal_and_the_plants_is_not():
