@@ -103,7 +103,11 @@ sensor:
   drift_rate: [0.002, -0.002, 0.003, 0.0001, -0.0001, 0.00005]
   drift_std: [0.01, 0.01, 0.01, 0.0005, 0.0005, 0.0005]
 # The zero taken in free air, the tool held still (nothing asked of the
-# force loop) before it approaches.
+# force loop) before it approaches; once, for a 45 s strip. Pressed for
+# minutes on one zero, its drift tilts the pad off the normal (6.5° after
+# 300 s, 17° after 780 s in place) until the wrist goes straight (at about
+# 840 s) and this plain law loses the canopy: the whole-canopy job re-tares
+# every 24 s (docs/reliability.md, "What the drift does in the end").
 tare: {windows: [{start: 0.1, duration: 0.5}]}
 base: {}
 # The pad turns to the surface in the first 3 s (it starts 24° off the normal).
