@@ -11,6 +11,7 @@ A server that only records a replay is started quietly.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import re
 
@@ -62,7 +63,8 @@ def start_meshcat(host: str = DEFAULT_HOST, *, quiet: bool = False):
     if quiet:
         logger.setLevel(logging.WARNING)
     try:
-        return Meshcat(params)
+        with _signals_held():
+            return Meshcat(params)
     except RuntimeError as error:
         first = str(error).strip().splitlines()[0] if str(error).strip() else ""
         raise ConfigError(
@@ -71,6 +73,35 @@ def start_meshcat(host: str = DEFAULT_HOST, *, quiet: bool = False):
     finally:
         if previous is not None:
             logger.setLevel(previous)
+
+
+@contextlib.contextmanager
+def _signals_held():
+    """Ctrl-C and SIGTERM held while Drake's Meshcat starts, delivered once
+    it has: its constructor logs "listening" through Python's logging (a
+    Python call inside C++), and a KeyboardInterrupt raised there was
+    swallowed by the C++ logger. A Ctrl-C the moment the server listened
+    was then lost (1 of 6 tries on a loaded machine: ``opspace view``
+    waited on for good). Outside the main thread: nothing held."""
+    import signal
+    import threading
+
+    names = (signal.SIGINT, signal.SIGTERM)
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {n: signal.getsignal(n) for n in names}
+    held = [n for n in names if callable(previous[n])]  # (Python's own)
+    caught: list[int] = []
+    for n in held:
+        signal.signal(n, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        for n in held:
+            signal.signal(n, previous[n])
+        for signum in caught[:1]:
+            signal.raise_signal(signum)  # the handler of before, now
 
 
 def add_host_argument(parser: argparse.ArgumentParser) -> None:

@@ -373,3 +373,34 @@ def test_sigterm_keeps_what_ran_and_exits_143(tmp_path):
     assert metrics["partial"] is True
     assert metrics["simulated_time_s"] > 0.0
     assert "interrupted" in err
+
+
+@pytest.mark.parametrize("name", ["SIGINT", "SIGTERM"])
+def test_a_signal_while_meshcat_starts_is_delivered_after_it(name):
+    """Drake's Meshcat logs "listening" through Python's logging from inside
+    its constructor; a Ctrl-C (or SIGTERM) handled there raised inside that
+    call and Drake's C++ logger swallowed it ("LOG ERROR"), so that a
+    command went on as if none came. Sent exactly then (by a logging
+    handler), it now arrives once the server has started."""
+    code = (
+        "import logging, os, signal\n"
+        "from opspace.apps import signals\n"
+        "from opspace.apps.meshcat_server import start_meshcat\n"
+        "class Kick(logging.Handler):\n"
+        "    def emit(self, record):\n"
+        "        if 'listening' in record.getMessage():\n"
+        f"            os.kill(os.getpid(), signal.{name})\n"
+        "            sum(range(100000))\n"  # (bytecode: the handler runs here)
+        "logging.getLogger('drake').addHandler(Kick())\n"
+        "signals.install()\n"
+        "try:\n"
+        "    start_meshcat('localhost')\n"
+        "    print('lost')\n"
+        "except KeyboardInterrupt as e:\n"
+        "    print('delivered', type(e).__name__, signals.received())\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                          text=True, timeout=60)  # fmt: skip
+    expected = {"SIGINT": "KeyboardInterrupt None", "SIGTERM": "Terminated 15"}
+    assert done.stdout.strip() == f"delivered {expected[name]}", done.stderr
+    assert "LOG ERROR" not in done.stderr
