@@ -132,11 +132,9 @@ def main(argv: list[str] | None = None) -> int:
         # A Ctrl-C (or SIGTERM) outside the simulation (e.g. a second one
         # while a run's files are written): each file is complete or absent
         # (written under a temporary name, then renamed), metrics.json last.
-        print(
-            f"opspace {args.command}: interrupted (files written so far are "
-            "complete; metrics.json is written last)",
-            file=sys.stderr,
-        )
+        what = (" (files written so far are complete; metrics.json is written "
+                "last)" if args.command == "run" else "")  # fmt: skip
+        print(f"opspace {args.command}: interrupted{what}", file=sys.stderr)
         return signals.exit_status()
     except Exception:  # a bug: say so, with its traceback
         traceback.print_exc()
