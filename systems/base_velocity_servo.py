@@ -15,7 +15,7 @@ The XR4000 takes only high-level velocity commands for its planar motion
 (base_x, base_y, base_theta) as a velocity loop with an acceleration and a
 force limit, sampled at the servo's rate:
 
-    v_c = limit(v_cmd)
+    v_c = limit_speed(v_cmd)
     a = clip(k_v (v_c − v) + k_i ∫(v_c − v) dt, ±a_max)
     F = clip(m̂ a, ±F_max)
 
@@ -90,6 +90,15 @@ def limit_speed(command, v_max) -> np.ndarray:
     scale = max(1.0, math.hypot(x / v_max[0], y / v_max[1]))
     return np.array([x / scale, y / scale,
                      min(max(command[2], -v_max[2]), v_max[2])])  # fmt: skip
+
+
+def top_speed_ratio(command, v_max) -> np.ndarray:
+    """How far commands (v_x, v_y, ω) (3 × N) ask beyond the top speeds,
+    by :func:`limit_speed`'s measure: the larger of
+    |(v_x / v_max[0], v_y / v_max[1])| and |ω| / v_max[2] (above 1: limited)."""
+    command = np.asarray(command, float)
+    planar = np.hypot(command[0] / v_max[0], command[1] / v_max[1])
+    return np.maximum(planar, np.abs(command[2]) / v_max[2])
 
 
 class BaseVelocityServo(LeafSystem):

@@ -23,7 +23,7 @@ from opspace.systems.base_velocity_interface import (
     BaseLinkConfig,
     BaseVelocityInterface,
 )
-from opspace.systems.base_velocity_servo import BaseServoConfig
+from opspace.systems.base_velocity_servo import BaseServoConfig, top_speed_ratio
 
 #: The XR4000's planar joints (models/xr4000.urdf), in the servo's order.
 BASE_JOINTS = ("base_x", "base_y", "base_theta")
@@ -131,10 +131,8 @@ class BaseStage(Stage):
         command = run.reference_log("base_command")
         error = command[:2] - run.x[iv[:2]]
         # what was asked against the top speeds the servo limits it to
-        # (BaseVelocityServo.limit_speed: the planar ellipse, |ω|)
         top = np.abs(run.plant.GetVelocityUpperLimits()[np.asarray(iv) - run.nq])
-        ratio = np.maximum(np.hypot(command[0] / top[0], command[1] / top[1]),
-                           np.abs(command[2]) / top[2])  # fmt: skip
+        ratio = top_speed_ratio(command, top)
         return {"step": np.linalg.norm(np.diff(xy, axis=1), axis=0),
                 "velocity_error": np.linalg.norm(error, axis=0),
                 "command_ratio": ratio, "limited": ratio > 1.0,
