@@ -43,6 +43,8 @@ tool's reference (``evaluate(t)`` → ``TaskSample``) and the base's posture
 target (:meth:`CoverageJob.base_target` → (x, y, θ) and its rate).
 """
 
+import bisect
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -208,9 +210,18 @@ class Segment:
     def end(self) -> float:
         return self.start + self.duration
 
-    @property
+    @functools.cached_property
     def length(self) -> float:
         return float(np.linalg.norm(self.pad_to - self.pad_from))
+
+    @functools.cached_property
+    def moves(self) -> tuple[np.ndarray, np.ndarray]:
+        """(pad_to − pad_from, base_to − base_from), read-only (computed
+        once: the references evaluate them every tick)."""
+        d, db = self.pad_to - self.pad_from, self.base_to - self.base_from
+        d.setflags(write=False)
+        db.setflags(write=False)
+        return d, db
 
 
 def ramp_profile(t: float, length: float, duration: float,
@@ -271,6 +282,11 @@ class CoverageJob:
         self.rows_near, self.rows_far = rows_near, rows_far
         self.base_lines = base_lines
         self._starts = np.array([s.start for s in segments])
+        self._start_list = self._starts.tolist()  # (bisect: searchsorted's index)
+        # the last _state: the tool's and the base's references ask for the
+        # same t every tick (a function of t alone, so a memo is exact)
+        self._last_state = (None, None)
+        self._last_rotation, self._p0 = (None, None), X_WT0.translation()
         self.path_length = float(sum(s.length for s in segments))
 
     @property
@@ -283,7 +299,7 @@ class CoverageJob:
 
     def segment_at(self, t: float) -> tuple[Segment, float]:
         """The segment under way at t and the time into it."""
-        k = int(np.searchsorted(self._starts, t, side="right")) - 1
+        k = bisect.bisect_right(self._start_list, t) - 1
         segment = self.segments[max(k, 0)]
         return segment, t - segment.start
 
@@ -296,13 +312,24 @@ class CoverageJob:
 
     def _state(self, t: float):
         """(pad xy, its rate, its acceleration; heading, rate, acceleration;
-        base (x, y, θ), its rate)."""
+        base (x, y, θ), its rate), read-only (the last t's kept)."""
+        last_t, state = self._last_state
+        if t == last_t:
+            return state
+        state = self._state_at(t)
+        for value in state:
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+        self._last_state = (t, state)
+        return state
+
+    def _state_at(self, t: float):
         segment, tau = self.segment_at(t)
         ramp = min(self.ramp, segment.duration / 2)
         u, du, ddu = self._profile(segment, tau, ramp)
         if segment.kind == "turn":
             phi, dphi, ddphi = segment.turn * u, segment.turn * du, segment.turn * ddu
-            pad = segment.pad_from
+            pad = segment.pad_from.copy()  # (returned read-only)
             r0 = segment.base_from[:2] - pad
             rho0 = float(np.linalg.norm(r0))
             e0 = r0 / rho0
@@ -315,17 +342,19 @@ class CoverageJob:
             zero = np.zeros(2)
             heading = (segment.heading_from + phi, dphi, ddphi)
             return pad, zero, zero, heading, base, dbase
-        d = segment.pad_to - segment.pad_from
+        d, db = segment.moves
         pad = segment.pad_from + u * d
-        db = segment.base_to - segment.base_from
         heading = (segment.heading_from, 0.0, 0.0)
         return (pad, du * d, ddu * d, heading, segment.base_from + u * db, du * db)
 
     def evaluate(self, t: float) -> TaskSample:
         """The tool's reference at t."""
         pad, dpad, ddpad, (phi, dphi, ddphi), _, _ = self._state(t)
-        p0 = self.X_WT0.translation()
-        R = RotationMatrix.MakeZRotation(phi) @ self.X_WT0.rotation()
+        last_phi, R = self._last_rotation  # (the heading holds along a row)
+        if phi != last_phi:
+            R = RotationMatrix.MakeZRotation(phi) @ self.X_WT0.rotation()
+            self._last_rotation = (phi, R)
+        p0 = self._p0
         V = np.array([dpad[0], dpad[1], 0.0, 0.0, 0.0, dphi])
         A = np.array([ddpad[0], ddpad[1], 0.0, 0.0, 0.0, ddphi])
         return TaskSample(RigidTransform(R, [pad[0], pad[1], p0[2]]), V, A)

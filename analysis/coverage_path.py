@@ -40,7 +40,20 @@ class Row:
 def footprint_outline(canopy, rays: int = 360, step: float = 0.002) -> np.ndarray:
     """(rays × 2) points of the canopy's outline seen from above: along each
     ray from the footprint's centre, the last point where the canopy has a
-    height (``step`` apart)."""
+    height (``step`` apart). Computed once per canopy and (rays, step):
+    kept on the canopy (a frozen dataclass; the run's figures ask for it
+    every simulated second), a copy returned."""
+    kept = canopy.__dict__.get("_footprint_outlines")
+    if kept is None:
+        kept = {}
+        object.__setattr__(canopy, "_footprint_outlines", kept)
+    key = (int(rays), float(step))
+    if key not in kept:
+        kept[key] = _footprint_outline(canopy, *key)
+    return kept[key].copy()
+
+
+def _footprint_outline(canopy, rays: int, step: float) -> np.ndarray:
     cx, cy = canopy.center_W[:2]
     reach = float(np.hypot(*canopy.semi_axes[:2])) + step
     r = np.arange(0.0, reach, step)

@@ -117,21 +117,26 @@ class BaseVelocityInterface(LeafSystem):
         discrete_state.get_mutable_value(self._next)[0] = (slot + 1) % self._slots
 
     def _calc_output(self, context, output) -> None:
-        k = self._k
-        ring = (
-            context.get_discrete_state(self._ring).value().reshape(self._slots, 1 + k)
-        )
+        k, t = self._k, context.get_time()
+        ring = context.get_discrete_state(self._ring).value()
         # A sample is delivered once its stamp is `delay` old (to 1 ns, so
-        # that a delay of exactly n periods lands on the base's tick).
-        arrived = ring[:, 0] <= context.get_time() - self._config.delay + 1e-9
-        if not arrived.any():
+        # that a delay of exactly n periods lands on the base's tick); the
+        # latest delivered is the first slot with the largest such stamp
+        # (an empty slot's -inf counts as delivered: it reads zero). Plain
+        # floats over the few slots (numpy's calls cost 40 µs a tick here).
+        threshold = t - self._config.delay + 1e-9
+        latest, newest = -1, -math.inf
+        for slot, stamp in enumerate(ring[:: 1 + k].tolist()):
+            if stamp <= threshold and (latest < 0 or stamp > newest):
+                latest, newest = slot, stamp
+        if latest < 0:
             output.SetFromVector(np.zeros(k))
             return
-        latest = int(np.argmax(np.where(arrived, ring[:, 0], -np.inf)))
         watchdog = self._config.watchdog
         # Stale by more than the watchdog (beyond one base period of hold).
-        age = context.get_time() - self._config.delay - ring[latest, 0]
+        age = t - self._config.delay - newest
         if watchdog > 0 and age > watchdog + self._period + 1e-9:
             output.SetFromVector(np.zeros(k))
             return
-        output.SetFromVector(ring[latest, 1:])
+        row = latest * (1 + k)
+        output.SetFromVector(ring[row + 1 : row + 1 + k])

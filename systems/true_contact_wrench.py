@@ -60,11 +60,13 @@ class TrueContactWrench(LeafSystem):
         )
         self.DeclareVectorOutputPort("wrench", 6, self._calc)
 
-    def _body_of(self, inspector, geometry_id) -> int:
+    def _body_of(self, context, geometry_id) -> int:
         """The index of the body a geometry is on (the plant's collision
-        geometries mapped once, at construction; another one looked up)."""
+        geometries mapped once, at construction; another one looked up in
+        the scene's inspector)."""
         index = self._body_of_geometry.get(geometry_id.get_value())
         if index is None:
+            inspector = self._query.Eval(context).inspector()
             frame = inspector.GetFrameId(geometry_id)
             index = int(self._plant.GetBodyFromFrameId(frame).index())
         return index
@@ -77,15 +79,14 @@ class TrueContactWrench(LeafSystem):
             output.SetFromVector(np.zeros(6))  # free motion: skip the geometry
             return
         X_WS = self._poses.Eval(context)[self._body_index]
-        inspector = self._query.Eval(context).inspector()
         f_W = np.zeros(3)
         m_S_W = np.zeros(3)  # moment about S's origin, in W
         p_WS = X_WS.translation()
         for i in range(results.num_hydroelastic_contacts()):
             info = results.hydroelastic_contact_info(i)
             surface = info.contact_surface()
-            body_M = self._body_of(inspector, surface.id_M())
-            body_N = self._body_of(inspector, surface.id_N())
+            body_M = self._body_of(context, surface.id_M())
+            body_N = self._body_of(context, surface.id_N())
             # F_Ac_W: on body A (of geometry M) at the centroid C, in W.
             sign = 0.0
             if body_M == self._body_index:
@@ -94,10 +95,10 @@ class TrueContactWrench(LeafSystem):
                 sign = -1.0
             if sign == 0.0:
                 continue
-            F = info.F_Ac_W()
-            f = sign * F.translational()
+            F = info.F_Ac_W().get_coeffs()  # [m; f] (Drake's order)
+            f = sign * F[3:]
             f_W += f
-            m_S_W += sign * F.rotational() + ts.cross(surface.centroid() - p_WS, f)
+            m_S_W += sign * F[:3] + ts.cross(surface.centroid() - p_WS, f)
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             # contact_force(): on body B, applied at the contact point, in W.

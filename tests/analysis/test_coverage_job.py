@@ -433,3 +433,32 @@ def test_a_ramp_longer_than_the_pieces_is_refused():
                            retare_interval=14.5)  # fmt: skip
     with pytest.raises(ValueError, match="coverage.retare_interval"):
         plan_job(CANOPY, X_WT0, BASE0, settings)
+
+
+def test_the_kept_last_state_gives_what_a_fresh_evaluation_gives(job):
+    """The references keep the last t's state and the last heading's
+    rotation (the tool's and the base's ask for the same t each tick): in
+    any order, repeated or not, the same doubles as a job that keeps
+    nothing (its state computed afresh, its rotation made anew), and what
+    is returned cannot be written to (it is shared)."""
+    from pydrake.math import RotationMatrix
+
+    rng = np.random.default_rng(5)
+    times = rng.uniform(-1.0, job.end_time + 1.0, 400)
+    times = np.concatenate([times, times[::-1], np.repeat(times[:50], 3)])
+    rng.shuffle(times)
+    for t in times:
+        fresh = job._state_at(t)
+        kept = job.base_target(t) if rng.random() < 0.5 else None
+        sample = job.evaluate(t)
+        pad, _, _, (phi, dphi, ddphi), base, dbase = fresh
+        R = RotationMatrix.MakeZRotation(phi) @ job.X_WT0.rotation()
+        assert sample.X_WT.rotation().matrix().tobytes() == R.matrix().tobytes()
+        assert sample.X_WT.translation()[:2].tobytes() == pad.tobytes()
+        assert sample.V_WT_W[5] == dphi and sample.A_WT_W[5] == ddphi
+        for got, expected in zip(job.base_target(t), (base, dbase), strict=True):
+            assert got.tobytes() == expected.tobytes()
+        if kept is not None:
+            assert kept[0].tobytes() == base.tobytes()
+    with pytest.raises(ValueError, match="read-only"):
+        job.base_target(times[0])[0][0] = 1.0

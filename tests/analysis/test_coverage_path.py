@@ -93,3 +93,19 @@ def test_bad_arguments():
         plan_rows(footprint_outline(CANOPY), 0.045, 1.0)
     with pytest.raises(ValueError, match="pad_radius"):
         plan_rows(footprint_outline(CANOPY), 0.0)
+
+
+def test_the_outline_kept_on_the_canopy_is_the_one_computed_afresh():
+    """footprint_outline keeps each (rays, step) outline on the canopy: the
+    same points as computing it anew, per key, and the caller's copy can be
+    written to without touching what is kept."""
+    from opspace.analysis.coverage_path import _footprint_outline
+
+    canopy = Canopy(CANOPY.center_W.copy(), CANOPY.semi_axes.copy())
+    first = footprint_outline(canopy)
+    first[:] = 0.0
+    np.testing.assert_array_equal(footprint_outline(canopy),
+                                  _footprint_outline(canopy, 360, 0.002))  # fmt: skip
+    np.testing.assert_array_equal(footprint_outline(canopy, 90, 0.004),
+                                  _footprint_outline(canopy, 90, 0.004))  # fmt: skip
+    assert footprint_outline(canopy, 90, 0.004).shape == (90, 2)

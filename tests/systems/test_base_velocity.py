@@ -56,6 +56,29 @@ def test_a_step_arrives_after_the_delay_on_the_base_clock_and_is_held(rate, dela
     np.testing.assert_allclose(y[:, after], expected)
 
 
+@pytest.mark.parametrize("rate, delay", [(100.0, 0.004), (200.0, 0.012)])
+def test_the_first_sample_arrives_no_earlier_than_the_others(rate, delay):
+    """A command there from t = 0: the servo sees zero until the sample of
+    t = 0 is ``delay`` old (the slots still empty at the start do not
+    make the first sample arrive early; they did, by up to the delay)."""
+    builder = DiagramBuilder()
+    source = builder.AddSystem(ConstantVectorSource(np.arange(1.0, 10.0)))
+    dut = builder.AddSystem(
+        BaseVelocityInterface(9, [0, 1, 2], BaseLinkConfig(rate=rate, delay=delay))
+    )
+    builder.Connect(source.get_output_port(), dut.GetInputPort("velocity_command"))
+    sink = builder.AddSystem(VectorLogSink(3, 1e-4))
+    builder.Connect(dut.GetOutputPort("base_velocity_command"), sink.get_input_port())
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(3 * delay)
+    log = sink.FindLog(simulator.get_context())
+    t, y = log.sample_times(), log.data()
+    np.testing.assert_array_equal(y[:, t < delay - 2e-4], 0.0)
+    after = t > delay + 2e-4
+    expected = np.broadcast_to([[1.0], [2.0], [3.0]], y[:, after].shape)
+    np.testing.assert_array_equal(y[:, after], expected)
+
+
 def test_between_samples_the_command_is_held():
     """A ramp in δq reaches the servo as a staircase on the base's clock."""
     from pydrake.systems.primitives import TrajectorySource
@@ -197,6 +220,41 @@ def test_a_command_within_the_top_speeds_passes_bit_for_bit():
     assert np.isnan(nan[0]) and np.isnan(nan[2])
     np.testing.assert_array_equal(limit_speed(np.array([np.inf, 3.0, -np.inf]), v_max),
                                   [1.0, 0.0, -2.0])  # fmt: skip
+
+
+def test_the_servos_update_is_its_docstrings_vector_form_bit_for_bit():
+    """The update (plain floats per axis) against the module docstring's
+    vector form written here in numpy: the same doubles (the sign of zero
+    too) over random states, commands and integrals, with saturated axes,
+    NaN and infinite commands."""
+    from opspace.systems.base_velocity_servo import limit_speed
+
+    config = BaseServoConfig()
+    v_max, F_max = np.array([1.0, 1.0, 2.0]), np.array([400.0, 400.0, 100.0])
+    servo = BaseVelocityServo(9, 9, [0, 1, 2], F_max, config, v_max)
+    context, update = servo.CreateDefaultContext(), servo.AllocateDiscreteVariables()
+    kv, ki = np.array(config.kv), np.array(config.ki)
+    a_max, m = np.array(config.acceleration_limit), np.array(config.mass_estimate)
+    rng = np.random.default_rng(11)
+    for k in range(600):
+        command = rng.normal(size=3) * rng.choice([0.01, 0.5, 3.0])
+        if k % 37 == 0:
+            command[k % 3] = np.nan
+        if k % 41 == 0:
+            command[k % 3] = -np.inf
+        x = rng.normal(size=18) * 0.3
+        integral = rng.normal(size=3) * rng.choice([0.0, 0.1, 100.0])
+        servo.GetInputPort("velocity_command").FixValue(context, command)
+        servo.GetInputPort("state").FixValue(context, x)
+        context.SetDiscreteState(1, integral)
+        servo._update(context, update)
+        error = limit_speed(command, v_max) - x[9:12]
+        a = np.clip(kv * error + ki * integral, -a_max, a_max)
+        F = np.clip(m * a, -F_max, F_max)
+        free = (np.abs(m * a) < F_max) & (np.abs(a) < a_max)
+        expected = np.concatenate([F, integral + free * servo._period * error])
+        got = np.concatenate([update.get_vector(i).value() for i in (0, 1)])
+        assert got.tobytes() == expected.tobytes(), (k, got, expected)
 
 
 def test_the_xr4000s_servo_takes_its_top_speeds_from_the_model():
