@@ -265,7 +265,9 @@ class CoverageJob:
     """The job's segments and the references they make (see the module
     docstring). ``evaluate(t)`` is the tool's reference (a TaskSample, z at
     the start's height: the surface reference lifts it onto the pad's
-    tangent plane); :meth:`base_target` the base's."""
+    tangent plane); :meth:`base_target` the base's. A job is not changed
+    once made: its references keep the last time's state and the last
+    heading's rotation, and its segments their lengths."""
 
     def __init__(self, segments: list[Segment], X_WT0: RigidTransform,
                  rows_near: list[Row], rows_far: list[Row],
@@ -313,6 +315,7 @@ class CoverageJob:
     def _state(self, t: float):
         """(pad xy, its rate, its acceleration; heading, rate, acceleration;
         base (x, y, θ), its rate), read-only (the last t's kept)."""
+        t = float(t)  # (the key: Drake's times are doubles)
         last_t, state = self._last_state
         if t == last_t:
             return state

@@ -101,6 +101,14 @@ def top_speed_ratio(command, v_max) -> np.ndarray:
     return np.maximum(planar, np.abs(command[2]) / v_max[2])
 
 
+def _clip(x: float, low: float, high: float) -> float:
+    """One entry of ``np.clip`` on arrays, to the bit: NaN stays NaN, and
+    on a tie the bound (as numpy's loop over arrays gives it, which tells
+    −0.0 from +0.0; its scalar path and Python's min/max give x there)."""
+    x = x if (x != x or x > low) else low
+    return x if (x != x or x < high) else high
+
+
 class BaseVelocityServo(LeafSystem):
     """See the module docstring.
 
@@ -133,9 +141,9 @@ class BaseVelocityServo(LeafSystem):
         self._period = 1.0 / config.rate
         self._indices_list = [int(i) for i in self._indices]
         #: per axis (k_v, k_i, a_max, m̂, F_max), plain floats for _update
-        self._axes = [tuple(float(c[j]) for c in (self._kv, self._ki, self._a_max,
-                                                   self._m, self._F_max))
-                      for j in range(3)]  # fmt: skip
+        gains = (self._kv, self._ki, self._a_max, self._m, self._F_max)
+        self._axes = list(zip(*(np.broadcast_to(g, (3,)).tolist() for g in gains),
+                              strict=True))  # fmt: skip
         self._command = self.DeclareVectorInputPort("velocity_command", 3)
         self._state = self.DeclareVectorInputPort(
             "state", num_positions + num_velocities
@@ -168,9 +176,9 @@ class BaseVelocityServo(LeafSystem):
         F, new_integral = [0.0] * 3, [0.0] * 3
         for j, (kv, ki, a_max, m, F_max) in enumerate(self._axes):
             error = command[j] - v[j]
-            a = min(max(kv * error + ki * integral[j], -a_max), a_max)
+            a = _clip(kv * error + ki * integral[j], -a_max, a_max)
             F_raw = m * a
-            F[j] = min(max(F_raw, -F_max), F_max)
+            F[j] = _clip(F_raw, -F_max, F_max)
             # Conditional integration: hold the integral on a saturated axis.
             free = abs(F_raw) < F_max and abs(a) < a_max
             new_integral[j] = integral[j] + free * period * error

@@ -438,9 +438,10 @@ def test_a_ramp_longer_than_the_pieces_is_refused():
 def test_the_kept_last_state_gives_what_a_fresh_evaluation_gives(job):
     """The references keep the last t's state and the last heading's
     rotation (the tool's and the base's ask for the same t each tick): in
-    any order, repeated or not, the same doubles as a job that keeps
-    nothing (its state computed afresh, its rotation made anew), and what
-    is returned cannot be written to (it is shared)."""
+    any order, repeated or not, the same doubles as the state computed
+    afresh and the rotation made anew, and what is kept cannot be written
+    to (it is shared). (That the rewrite gives the old code's doubles was
+    checked outside the tests: 20001 times, every segment, bit for bit.)"""
     from pydrake.math import RotationMatrix
 
     rng = np.random.default_rng(5)
@@ -451,14 +452,17 @@ def test_the_kept_last_state_gives_what_a_fresh_evaluation_gives(job):
         fresh = job._state_at(t)
         kept = job.base_target(t) if rng.random() < 0.5 else None
         sample = job.evaluate(t)
-        pad, _, _, (phi, dphi, ddphi), base, dbase = fresh
+        pad, dpad, ddpad, (phi, dphi, ddphi), base, dbase = fresh
         R = RotationMatrix.MakeZRotation(phi) @ job.X_WT0.rotation()
         assert sample.X_WT.rotation().matrix().tobytes() == R.matrix().tobytes()
         assert sample.X_WT.translation()[:2].tobytes() == pad.tobytes()
-        assert sample.V_WT_W[5] == dphi and sample.A_WT_W[5] == ddphi
+        assert sample.X_WT.translation()[2] == job.X_WT0.translation()[2]
+        assert sample.V_WT_W.tobytes() == np.array([*dpad, 0, 0, 0, dphi]).tobytes()
+        assert sample.A_WT_W.tobytes() == np.array([*ddpad, 0, 0, 0, ddphi]).tobytes()
         for got, expected in zip(job.base_target(t), (base, dbase), strict=True):
             assert got.tobytes() == expected.tobytes()
         if kept is not None:
             assert kept[0].tobytes() == base.tobytes()
-    with pytest.raises(ValueError, match="read-only"):
-        job.base_target(times[0])[0][0] = 1.0
+    for kept in (*job.base_target(times[0]), *job._state(times[0])[:3]):
+        with pytest.raises(ValueError, match="read-only"):
+            kept[0] = 1.0

@@ -56,16 +56,21 @@ def test_a_step_arrives_after_the_delay_on_the_base_clock_and_is_held(rate, dela
     np.testing.assert_allclose(y[:, after], expected)
 
 
-@pytest.mark.parametrize("rate, delay", [(100.0, 0.004), (200.0, 0.012)])
-def test_the_first_sample_arrives_no_earlier_than_the_others(rate, delay):
+@pytest.mark.parametrize(
+    "rate, delay, watchdog",
+    [(100.0, 0.004, 0.1), (200.0, 0.012, 0.1), (100.0, 0.004, 0.0)],
+)
+def test_the_first_sample_arrives_no_earlier_than_the_others(rate, delay, watchdog):
     """A command there from t = 0: the servo sees zero until the sample of
     t = 0 is ``delay`` old (the slots still empty at the start do not
-    make the first sample arrive early; they did, by up to the delay)."""
+    make the first sample arrive early; they did, by up to the delay), with
+    a watchdog or without one."""
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantVectorSource(np.arange(1.0, 10.0)))
     dut = builder.AddSystem(
-        BaseVelocityInterface(9, [0, 1, 2], BaseLinkConfig(rate=rate, delay=delay))
-    )
+        BaseVelocityInterface(9, [0, 1, 2], BaseLinkConfig(rate=rate, delay=delay,
+                                                           watchdog=watchdog))
+    )  # fmt: skip
     builder.Connect(source.get_output_port(), dut.GetInputPort("velocity_command"))
     sink = builder.AddSystem(VectorLogSink(3, 1e-4))
     builder.Connect(dut.GetOutputPort("base_velocity_command"), sink.get_input_port())
@@ -226,16 +231,19 @@ def test_the_servos_update_is_its_docstrings_vector_form_bit_for_bit():
     """The update (plain floats per axis) against the module docstring's
     vector form written here in numpy: the same doubles (the sign of zero
     too) over random states, commands and integrals, with saturated axes,
-    NaN and infinite commands."""
+    NaN and infinite commands, NaN states and integrals; the x axis's
+    and θ axes' force limits (100 N, 20 N m) below m̂ a_max (255 N, 33 N m),
+    so that both clips act there."""
     from opspace.systems.base_velocity_servo import limit_speed
 
     config = BaseServoConfig()
-    v_max, F_max = np.array([1.0, 1.0, 2.0]), np.array([400.0, 400.0, 100.0])
+    v_max, F_max = np.array([1.0, 1.0, 2.0]), np.array([100.0, 400.0, 20.0])
     servo = BaseVelocityServo(9, 9, [0, 1, 2], F_max, config, v_max)
     context, update = servo.CreateDefaultContext(), servo.AllocateDiscreteVariables()
     kv, ki = np.array(config.kv), np.array(config.ki)
     a_max, m = np.array(config.acceleration_limit), np.array(config.mass_estimate)
     rng = np.random.default_rng(11)
+    saturated_F = np.zeros(3, bool)
     for k in range(600):
         command = rng.normal(size=3) * rng.choice([0.01, 0.5, 3.0])
         if k % 37 == 0:
@@ -244,6 +252,10 @@ def test_the_servos_update_is_its_docstrings_vector_form_bit_for_bit():
             command[k % 3] = -np.inf
         x = rng.normal(size=18) * 0.3
         integral = rng.normal(size=3) * rng.choice([0.0, 0.1, 100.0])
+        if k % 43 == 0:
+            x[9 + k % 3] = np.nan
+        if k % 47 == 0:
+            integral[k % 3] = np.nan
         servo.GetInputPort("velocity_command").FixValue(context, command)
         servo.GetInputPort("state").FixValue(context, x)
         context.SetDiscreteState(1, integral)
@@ -255,6 +267,8 @@ def test_the_servos_update_is_its_docstrings_vector_form_bit_for_bit():
         expected = np.concatenate([F, integral + free * servo._period * error])
         got = np.concatenate([update.get_vector(i).value() for i in (0, 1)])
         assert got.tobytes() == expected.tobytes(), (k, got, expected)
+        saturated_F |= np.abs(m * a) > F_max
+    assert saturated_F[[0, 2]].all()  # (the force clip acted on x and θ)
 
 
 def test_the_xr4000s_servo_takes_its_top_speeds_from_the_model():
