@@ -23,6 +23,7 @@ import argparse
 import json
 import math
 import os
+import sys
 import time
 
 import numpy as np
@@ -181,7 +182,7 @@ def _qp_workspace(result):
 
 
 def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
-          long=None, methods: bool = True) -> dict:  # fmt: skip
+          long=None, methods: bool = True, cost_maps=None) -> dict:  # fmt: skip
     from opspace.analysis.osf_compiled import compile_all
 
     report: dict = {"controller_update": {}, "law_compile_s": compile_all()}
@@ -212,6 +213,8 @@ def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
         report["cost_map"] = bench_cost_map(
             {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_strip": 4.0}
         )
+    if cost_maps:  # the scenarios asked for by name or file (--cost-map)
+        report.setdefault("cost_map", {}).update(bench_cost_map(cost_maps))
     if sweep:
         report["sweep"] = bench_sweep()
     if long:  # one run a duration, shortest first (a cost-growth table)
@@ -337,13 +340,55 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
 
 
 def bench_cost_map(durations: dict) -> dict:
+    """The cost map of each scenario (a shipped name or a file) over its
+    duration [s] (values: seconds, or already loaded Scenarios' pairs)."""
     from opspace.apps.cost_map import cost_map
     from opspace.diagrams.scenario import load_scenario
 
-    return {
-        name: cost_map(load_scenario(name), duration)
-        for name, duration in durations.items()
-    }
+    out = {}
+    for name, value in durations.items():
+        scenario, seconds = value if isinstance(value, tuple) else (
+            load_scenario(name), value)  # fmt: skip
+        print(f"cost map: {name}, {seconds:g} s simulated...", file=sys.stderr,
+              flush=True)  # fmt: skip
+        out[name] = cost_map(scenario, seconds)
+    return out
+
+
+#: --cost-map's default span [s] and its bounds
+COST_MAP_SECONDS, COST_MAP_MAX_SECONDS = 10.0, 3600.0
+
+
+def parse_cost_maps(items) -> dict:
+    """``NAME[=SECONDS]`` items (--cost-map) as {name: (scenario, seconds)},
+    each scenario loaded (a ConfigError names the bad item); the span must
+    be a number in (0, 3600] s (default 10), and at most the scenario's
+    duration."""
+    from opspace.diagrams.scenario import load_scenario
+
+    out = {}
+    for item in items or ():
+        name, sep, text = item.rpartition("=")
+        if not sep:
+            name, text = item, str(COST_MAP_SECONDS)
+        try:
+            seconds = float(text)
+        except ValueError:
+            raise ConfigError(
+                f"--cost-map {item!r}: SECONDS must be a number, got {text!r}"
+            ) from None
+        if not (math.isfinite(seconds) and 0 < seconds <= COST_MAP_MAX_SECONDS):
+            raise ConfigError(
+                f"--cost-map {item!r}: SECONDS must be in (0, 3600], got {text}"
+            )
+        if not name:
+            raise ConfigError(f"--cost-map {item!r}: give a scenario name or file")
+        try:
+            scenario = load_scenario(name)
+        except ConfigError as error:
+            raise ConfigError(f"--cost-map {item!r}: {error}") from None
+        out[name] = (scenario, min(seconds, scenario.duration))
+    return out
 
 
 def format_report(report: dict) -> str:
@@ -446,6 +491,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "cost-growth table, e.g. 10 60 600), each in a child process: wall "
         "time, peak RSS, force statistics of its first and last minute",
     )  # fmt: skip
+    parser.add_argument(
+        "--cost-map", metavar="NAME[=SECONDS]", action="append", default=None,
+        help="also map where the time of this scenario's run goes (a name or "
+        "a .scenario.yaml file; its first SECONDS, default 10, at most its "
+        "duration; repeatable): "
+        "each Python system's µs per simulated ms, the rest, the plant alone",
+    )  # fmt: skip
 
 
 def main(args: argparse.Namespace) -> int:
@@ -454,7 +506,9 @@ def main(args: argparse.Namespace) -> int:
     for value in args.long or ():
         if not (math.isfinite(value) and 10 <= value <= 7200):
             raise ConfigError(f"--long must be in [10, 7200] s, got {value:g}")
+    cost_maps = parse_cost_maps(args.cost_map)  # (before anything is timed)
     report = bench(args.samples, scenarios=not args.no_scenarios, sweep=args.sweep,
-                   long=args.long, methods=not args.no_methods)  # fmt: skip
+                   long=args.long, methods=not args.no_methods,
+                   cost_maps=cost_maps)  # fmt: skip
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0

@@ -103,6 +103,7 @@ HELP = {
             "opspace bench --json",
             "opspace bench --long 600",
             "opspace bench --no-scenarios --no-methods --long 10 60 600",
+            "opspace bench --no-scenarios --no-methods --cost-map canopy_polishing=20",
         ],
     ),
 }

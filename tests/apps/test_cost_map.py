@@ -3,6 +3,8 @@ parts add up, and its plant-alone contact figure is measured in contact."""
 
 import math
 
+import pytest
+
 from opspace.apps.cost_map import cost_map, format_cost_map
 from opspace.diagrams.scenario import load_scenario
 
@@ -73,3 +75,24 @@ def test_the_cost_map_reports_every_leaf_system_and_its_calls():
             "base_ellipse_fast": "BaseVelocityInterface",
         }[name]
         assert stage_system in timed, name
+
+
+def test_bench_maps_the_scenario_it_is_asked_for_over_at_most_its_duration():
+    """--cost-map NAME[=SECONDS]: the scenario loaded once, the span 10 s
+    by default and never past the scenario's end; the report prints it."""
+    from opspace.apps.bench import bench_cost_map, format_report, parse_cost_maps
+
+    asked = parse_cost_maps(["free_motion", "wrist_escape=1e3", "free_motion=0.05"])
+    assert list(asked) == ["free_motion", "wrist_escape"]
+    assert asked["wrist_escape"][1] == asked["wrist_escape"][0].duration < 1e3
+    assert asked["free_motion"][1] == 0.05  # (the last item of a name wins)
+    default = parse_cost_maps(["canopy_strip"])["canopy_strip"]
+    assert default[1] == 10.0 < default[0].duration
+    assert parse_cost_maps(["free_motion"])["free_motion"][1] == 4.0  # its whole
+    maps = bench_cost_map({"free_motion": asked["free_motion"]})
+    assert maps["free_motion"]["simulated_s"] == pytest.approx(0.05, abs=1e-3)
+    report = {"controller_update": {}, "target": "-", "law_compile_s": 0.0,
+              "identify_puma560_s": 0.0, "cost_map": maps}  # fmt: skip
+    text = format_report(report)
+    assert "free_motion (0.1 s simulated)" in text
+    assert "OperationalSpaceController" in text
