@@ -31,6 +31,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.controllers import InverseDynamicsController
 
 from opspace.analysis.validation import ConfigError
+from opspace.apps.progress import Progress
 from opspace.diagrams.robots import get_robot, make_robot_plant
 from opspace.systems.operational_space_controller import (
     OperationalSpaceController,
@@ -349,9 +350,11 @@ def bench_cost_map(durations: dict) -> dict:
     for name, value in durations.items():
         scenario, seconds = value if isinstance(value, tuple) else (
             load_scenario(name), value)  # fmt: skip
-        print(f"cost map: {name}, {seconds:g} s simulated...", file=sys.stderr,
+        print(f"cost map: {name}, {seconds:g} s simulated", file=sys.stderr,
               flush=True)  # fmt: skip
-        out[name] = cost_map(scenario, seconds)
+        bar = Progress(seconds)
+        out[name] = cost_map(scenario, seconds, progress=bar.update)
+        bar.close()
     return out
 
 

@@ -189,13 +189,15 @@ def _plant_only_us(scenario: Scenario, x0, tau, chunks: int, chunk_s: float):
     return 1e6 * wall / (1e3 * chunks * chunk_s), touching / chunks
 
 
-def cost_map(scenario: Scenario, duration: float, plant_alone: bool = True) -> dict:
+def cost_map(scenario: Scenario, duration: float, plant_alone: bool = True,
+             progress=None) -> dict:  # fmt: skip
     """The cost map of ``scenario`` over ``duration`` simulated seconds, in
     wall microseconds per simulated millisecond (see the module docstring);
-    ``plant_alone``: also time the plant alone, free and in contact."""
+    ``plant_alone``: also time the plant alone, free and in contact;
+    ``progress``: called with the simulated time (``simulate``'s)."""
     with _Timers() as timers:
         run = build_run(scenario)
-    outcome = simulate(run, duration, seed=scenario.seed)
+    outcome = simulate(run, duration, progress, seed=scenario.seed)
     simulated_ms = 1e3 * outcome.simulator.get_context().get_time()
     systems = {}
     by_class: dict[str, float] = {}
