@@ -352,9 +352,16 @@ def bench_cost_map(durations: dict) -> dict:
             load_scenario(name), value)  # fmt: skip
         print(f"cost map: {name}, {seconds:g} s simulated", file=sys.stderr,
               flush=True)  # fmt: skip
-        bar = Progress(seconds)
-        out[name] = cost_map(scenario, seconds, progress=bar.update)
-        bar.close()
+        bars = []  # (made at the first step: its rate is the simulation's)
+
+        def progress(t, bars=bars, seconds=seconds):
+            if not bars:
+                bars.append(Progress(seconds))
+            bars[0].update(t)
+
+        out[name] = cost_map(scenario, seconds, progress=progress)
+        if bars:
+            bars[0].close()
     return out
 
 
