@@ -51,6 +51,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from opspace.analysis.coverage_base import base_lines
+from opspace.analysis.coverage_moves import move_duration, ramp_profile
 from opspace.analysis.coverage_path import (
     Row,
     assign_rows,
@@ -222,38 +223,6 @@ class Segment:
         d.setflags(write=False)
         db.setflags(write=False)
         return d, db
-
-
-def ramp_profile(t: float, length: float, duration: float,
-                 ramp: float) -> tuple[float, float, float]:  # fmt: skip
-    """(s, ṡ, s̈) of a rest-to-rest move over ``length`` in ``duration``:
-    the speed blended in over ``ramp`` by the quintic smoothstep h(τ) =
-    10τ³ − 15τ⁴ + 6τ⁵, cruising at v, blended out; v = length /
-    (duration − ramp) (each ramp covers v ramp / 2). Clamped outside
-    [0, duration]."""
-    if t <= 0.0 or length == 0.0:
-        return 0.0, 0.0, 0.0
-    if t >= duration:
-        return length, 0.0, 0.0
-    v = length / (duration - ramp)
-
-    def up(tau):  # distance, speed, acceleration of the ramp up at τ
-        return (ramp * v * tau**4 * (2.5 - 3.0 * tau + tau**2),
-                v * tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2),
-                v / ramp * 30.0 * tau**2 * (1.0 - tau) ** 2)  # fmt: skip
-
-    if t < ramp:
-        return up(t / ramp)
-    if t > duration - ramp:
-        s, ds, dds = up((duration - t) / ramp)
-        return length - s, ds, -dds
-    return v * ramp / 2 + v * (t - ramp), v, 0.0
-
-
-def _duration(length: float, speed: float, ramp: float) -> float:
-    """A move's time at cruise ``speed`` (at least two ramps: a short move
-    is all ramp)."""
-    return max(length / speed + ramp, 2.0 * ramp)
 
 
 def _rz(angle: float) -> np.ndarray:
@@ -476,15 +445,15 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
         length = float(np.linalg.norm(np.asarray(pad_to) - pad_from))
         if kind == "turn":
             arc = abs(extra["turn"]) * float(np.linalg.norm(base_from[:2] - pad_from))
-            duration = _duration(arc, s.turn_speed, ramp)
+            duration = move_duration(arc, s.turn_speed, ramp)
         elif kind == "retare":
             duration = s.retare_time(force_ramp_time, period)
         else:
-            duration = _duration(max(length, 1e-9), s.speed, ramp)
+            duration = move_duration(max(length, 1e-9), s.speed, ramp)
             if kind == "move":  # the base's own way to its line
                 way = np.asarray(base_to)[:2] - base_from[:2]
                 base_way = float(np.linalg.norm(way))
-                duration = max(duration, _duration(base_way, s.turn_speed, ramp))
+                duration = max(duration, move_duration(base_way, s.turn_speed, ramp))
         segments.append(Segment(
             kind, t, duration, np.asarray(pad_from, float), np.asarray(pad_to, float),
             base_from, np.asarray(base_to, float), heading, **extra,
@@ -511,7 +480,7 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
         re-tare falls due with ``retare_within_rows``."""
         while within:
             here = segments[-1].pad_to
-            whole = _duration(float(np.linalg.norm(end - here)), s.speed, ramp)
+            whole = move_duration(float(np.linalg.norm(end - here)), s.speed, ramp)
             left = last_tare + s.retare_interval - t  # before one is due
             if whole <= left or whole - left < min_piece:
                 break  # it fits, or the rest would be a stub: at the row's end
@@ -547,7 +516,7 @@ def plan_job(canopy, X_WT0: RigidTransform, base0: np.ndarray,
                 # before them (the turn itself cannot be cut: the base moves)
                 way = float(np.linalg.norm(pad - segments[-1].pad_to))
                 rho = float(np.linalg.norm(base_step[:2] - pad))
-                ahead = _duration(max(way, 1e-9), s.speed, ramp) + _duration(
+                ahead = move_duration(max(way, 1e-9), s.speed, ramp) + move_duration(
                     np.pi * rho, s.turn_speed, ramp
                 )
                 if t + ahead - last_tare > s.retare_interval:

@@ -182,6 +182,10 @@ def _qp_workspace(result):
     return controller._qp.Eval(controller.GetMyContextFromRoot(root))
 
 
+#: The scenarios the bench times and maps, and their spans [s].
+BENCH_SPANS = {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_strip": 4.0}
+
+
 def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
           long=None, methods: bool = True, cost_maps=None) -> dict:  # fmt: skip
     from opspace.analysis.osf_compiled import compile_all
@@ -208,11 +212,9 @@ def bench(count: int = 2000, scenarios: bool = True, sweep: bool = False,
     if methods:
         report["methods"] = bench_methods()
     if scenarios:
-        report["scenarios"] = bench_scenarios(
-            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_strip": 4.0}
-        )
+        report["scenarios"] = bench_scenarios(BENCH_SPANS)
         report["cost_map"] = bench_cost_map(
-            {"free_motion": 2.0, "force_steps_fixed_base": 1.0, "canopy_strip": 4.0}
+            parse_cost_maps(f"{name}={s}" for name, s in BENCH_SPANS.items())
         )
     if cost_maps:  # the scenarios asked for by name or file (--cost-map)
         report.setdefault("cost_map", {}).update(bench_cost_map(cost_maps))
@@ -340,28 +342,26 @@ def bench_long(duration: float = 600.0, log_period: float = 0.01,
     return report
 
 
-def bench_cost_map(durations: dict) -> dict:
-    """The cost map of each scenario (a shipped name or a file) over its
-    duration [s] (values: seconds, or already loaded Scenarios' pairs)."""
+def bench_cost_map(asked: dict) -> dict:
+    """The cost map of each scenario over its span: ``asked`` maps a name
+    to (its Scenario, seconds), as :func:`parse_cost_maps` gives."""
     from opspace.apps.cost_map import cost_map
-    from opspace.diagrams.scenario import load_scenario
 
     out = {}
-    for name, value in durations.items():
-        scenario, seconds = value if isinstance(value, tuple) else (
-            load_scenario(name), value)  # fmt: skip
+    for name, (scenario, seconds) in asked.items():
         print(f"cost map: {name}, {seconds:g} s simulated", file=sys.stderr,
               flush=True)  # fmt: skip
-        bars = []  # (made at the first step: its rate is the simulation's)
+        bar = None  # (made at the first step: its rate is the simulation's)
 
-        def progress(t, bars=bars, seconds=seconds):
-            if not bars:
-                bars.append(Progress(seconds))
-            bars[0].update(t)
+        def progress(t, seconds=seconds):
+            nonlocal bar
+            if bar is None:
+                bar = Progress(seconds)
+            bar.update(t)
 
         out[name] = cost_map(scenario, seconds, progress=progress)
-        if bars:
-            bars[0].close()
+        if bar is not None:
+            bar.close()
     return out
 
 
